@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(loom VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: every user-facing job (simulation, fitting, rendering) is compute bound.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(LOOM_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(LOOM_FLOAT_AS_DOUBLE "Make loom::Float a double instead of a float" OFF)
+option(LOOM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(LOOM_BUILD_BENCH "Build the Google Benchmark kernels" ON)
+
+# Flag targets, linked privately by every Loom target (pbrt-v4's pbrt_warnings/pbrt_opt idea).
+add_library(loom_warnings INTERFACE)
+target_compile_options(loom_warnings INTERFACE
+    -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Wunused
+    -Woverloaded-virtual -Wformat=2 -Wimplicit-fallthrough
+    $<$<BOOL:${LOOM_WERROR}>:-Werror>)
+add_library(loom_options INTERFACE)
+target_compile_definitions(loom_options INTERFACE
+    $<$<BOOL:${LOOM_FLOAT_AS_DOUBLE}>:LOOM_FLOAT_AS_DOUBLE>)
+
+find_package(TBB REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
+
+# One target per module; dependencies point one way (DESIGN.md).
+add_subdirectory(src/loom/core)
+add_subdirectory(src/loom/math)
+add_subdirectory(src/loom/fiber)
+add_subdirectory(apps/loom)
+
+if(LOOM_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()
+if(LOOM_BUILD_BENCH)
+    find_package(benchmark REQUIRED)
+    add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace loom::app {
+
+/// Each subcommand registers its options on \p app and sets a callback that loads its
+/// inputs, calls one library entry point and writes its outputs. A callback reports bad
+/// input by throwing loom::Error.
+void add_furnace_command(CLI::App& app);
+
+}  // namespace loom::app

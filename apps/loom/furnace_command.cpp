@@ -1,0 +1,249 @@
+// loom furnace: the white-furnace report of a fiber model.
+
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <loom/core/atomic_file.h>
+#include <loom/core/error.h>
+#include <loom/core/rng.h>
+#include <loom/core/timer.h>
+#include <loom/fiber/furnace.h>
+
+#include "commands.h"
+
+namespace loom::app {
+
+namespace {
+
+struct FurnaceArgs {
+    std::string model = "chiang";
+    double beta_m = 0.3, beta_n = 0.3, alpha = 2, eta = 1.55, theta_o = 0;
+    std::string sigma_a = "0", color, melanin;
+    std::uint64_t samples = 1 << 20, seed = 0;
+    std::string estimator = "sampled";
+    bool sweep = false;
+    std::string out;
+};
+
+/// "a" or "a,b,c" -> 1 or 3 finite numbers; \p flag names the option in errors.
+std::vector<double> parse_list(const std::string& text, const std::string& flag) {
+    std::vector<double> values;
+    std::stringstream in(text);
+    for (std::string item; std::getline(in, item, ',');) {
+        std::size_t used = 0;
+        double v = 0;
+        try {
+            v = std::stod(item, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        require(used == item.size() && !item.empty(),
+                fmt::format("'{}' is not a number", item), flag);
+        values.push_back(v);
+    }
+    return values;
+}
+
+RGB parse_rgb(const std::string& text, const std::string& flag) {
+    std::vector<double> v = parse_list(text, flag);
+    require(v.size() == 1 || v.size() == 3,
+            fmt::format("expected one value or R,G,B, got '{}'", text), flag);
+    return v.size() == 1 ? RGB(Float(v[0])) : RGB(Float(v[0]), Float(v[1]), Float(v[2]));
+}
+
+fiber::ChiangParams<Float, 3> chiang_params(const FurnaceArgs& a, double beta_m,
+                                            double beta_n) {
+    fiber::ChiangParams<Float, 3> p;
+    p.beta_m = Float(beta_m);
+    p.beta_n = Float(beta_n);
+    p.alpha = Float(a.alpha);
+    p.eta = Float(a.eta);
+    if (!a.color.empty()) {
+        p.sigma_a = fiber::sigma_a_from_color(parse_rgb(a.color, "--color"), p.beta_n);
+    } else if (!a.melanin.empty()) {
+        std::vector<double> m = parse_list(a.melanin, "--melanin");
+        require(m.size() == 1 || m.size() == 2,
+                "expected EUMELANIN or EUMELANIN,PHEOMELANIN", "--melanin");
+        p.sigma_a =
+            fiber::sigma_a_from_melanin(Float(m[0]), Float(m.size() > 1 ? m[1] : 0));
+    } else {
+        p.sigma_a = parse_rgb(a.sigma_a, "--sigma-a");
+    }
+    return p;
+}
+
+/// A Float as the shortest decimal that reads back to it (1.55, not 1.5499999523).
+double shortest(Float x) {
+    return std::stod(fmt::format("{}", x));
+}
+
+nlohmann::ordered_json to_json(const RGB& c) {
+    return {shortest(c[0]), shortest(c[1]), shortest(c[2])};
+}
+
+nlohmann::ordered_json params_json(const fiber::ChiangParams<Float, 3>& p) {
+    return {{"model", "chiang"},
+            {"eta", shortest(p.eta)},
+            {"sigma_a", to_json(p.sigma_a)},
+            {"beta_m", shortest(p.beta_m)},
+            {"beta_n", shortest(p.beta_n)},
+            {"alpha_deg", shortest(p.alpha)}};
+}
+
+fiber::FurnaceOptions furnace_options(const FurnaceArgs& a) {
+    fiber::FurnaceOptions o;
+    o.theta_o_deg = a.theta_o;
+    o.samples = a.samples;
+    o.seed = a.seed;
+    o.estimator = a.estimator == "uniform" ? fiber::FurnaceEstimator::Uniform
+                                           : fiber::FurnaceEstimator::Sampled;
+    return o;
+}
+
+void emit(const nlohmann::ordered_json& j, const std::string& out) {
+    // One line on standard output (easy to pipe), indented in files.
+    if (out.empty())
+        std::puts(j.dump().c_str());
+    else
+        write_file_atomic(out, j.dump(2) + "\n");
+}
+
+/// One model, one theta_o: the JSON object {"albedo": [r,g,b], "stderr": [r,g,b], ...}.
+void run_single(const FurnaceArgs& a) {
+    auto params = chiang_params(a, a.beta_m, a.beta_n);
+    fiber::Bcsdf model = fiber::ChiangBcsdf<Float, 3>(params);
+    fiber::FurnaceResult r = fiber::directional_albedo(model, furnace_options(a));
+    emit({{"schema", "loom.furnace/1"},
+          {"albedo", to_json(r.albedo)},
+          {"stderr", to_json(r.std_error)},
+          {"params", params_json(params)},
+          {"theta_o_deg", a.theta_o},
+          {"estimator", a.estimator},
+          {"samples", a.samples},
+          {"seed", a.seed}},
+         a.out);
+}
+
+/// The beta_m x beta_n sweep of pbrt's furnace tests with both estimators, as two tables
+/// on stdout (and JSON with --out). Cell k uses seed splitmix64(seed) + k, so cells are
+/// independent of each other.
+void run_sweep(const FurnaceArgs& a) {
+    const std::vector<double> betas = {0.1, 0.3, 0.5, 0.7, 0.9};
+    struct Cell {
+        double beta_m, beta_n;
+        fiber::FurnaceResult sampled, uniform;
+    };
+    std::vector<Cell> cells;
+    Timer timer;
+    auto first = chiang_params(a, betas[0], betas[0]);
+    for (double bm : betas)
+        for (double bn : betas) {
+            fiber::Bcsdf model = fiber::ChiangBcsdf<Float, 3>(chiang_params(a, bm, bn));
+            fiber::FurnaceOptions o = furnace_options(a);
+            o.seed = Rng::splitmix64(a.seed) + cells.size();
+            o.estimator = fiber::FurnaceEstimator::Sampled;
+            fiber::FurnaceResult rs = fiber::directional_albedo(model, o);
+            o.estimator = fiber::FurnaceEstimator::Uniform;
+            cells.push_back({bm, bn, rs, fiber::directional_albedo(model, o)});
+        }
+
+    std::printf(
+        "Loom furnace report: Chiang fiber, eta %g, alpha %g deg, sigma_a (%g, %g, %g),\n"
+        "theta_o %g deg, %llu samples per cell, seed %llu.\n"
+        "Directional albedo (mean over channels) averaged over the fiber width h.\n",
+        a.eta, a.alpha, first.sigma_a[0], first.sigma_a[1], first.sigma_a[2], a.theta_o,
+        static_cast<unsigned long long>(a.samples),
+        static_cast<unsigned long long>(a.seed));
+    double worst_sampled = 0, worst_uniform = 0;
+    for (bool uniform : {false, true}) {
+        std::printf(uniform ? "\nwi uniform on the sphere (+- standard error):\n"
+                            : "\nwi from the model's importance sampling:\n");
+        std::printf("beta_m \\ beta_n");
+        for (double bn : betas) std::printf("%18.1f", bn);
+        std::printf("\n");
+        for (std::size_t i = 0; i < cells.size(); ++i) {
+            const fiber::FurnaceResult& r = uniform ? cells[i].uniform : cells[i].sampled;
+            double mean = r.albedo.average();
+            (uniform ? worst_uniform : worst_sampled) =
+                std::max(uniform ? worst_uniform : worst_sampled, std::abs(mean - 1));
+            if (i % betas.size() == 0) std::printf("%14.1f ", cells[i].beta_m);
+            std::printf("  %8.4f+-%.4f", mean, r.std_error.average());
+            if (i % betas.size() == betas.size() - 1) std::printf("\n");
+        }
+    }
+    std::printf(
+        "\nLargest |albedo - 1|: %.4f importance-sampled, %.4f uniform (%.1f s).\n",
+        worst_sampled, worst_uniform, timer.seconds());
+    if (first.sigma_a.is_black())
+        std::printf(
+            "White furnace (sigma_a = 0): %s (pbrt's bounds: 1 +- 0.01 sampled, "
+            "1 +- 0.05 uniform).\n",
+            worst_sampled <= 0.01 && worst_uniform <= 0.05 ? "PASS" : "FAIL");
+
+    if (a.out.empty()) return;
+    nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+    for (const Cell& c : cells)
+        rows.push_back({{"beta_m", c.beta_m},
+                        {"beta_n", c.beta_n},
+                        {"sampled", to_json(c.sampled.albedo)},
+                        {"sampled_stderr", to_json(c.sampled.std_error)},
+                        {"uniform", to_json(c.uniform.albedo)},
+                        {"uniform_stderr", to_json(c.uniform.std_error)}});
+    emit({{"schema", "loom.furnace-sweep/1"},
+          {"params", params_json(first)},
+          {"theta_o_deg", a.theta_o},
+          {"samples", a.samples},
+          {"seed", a.seed},
+          {"cells", rows}},
+         a.out);
+}
+
+}  // namespace
+
+void add_furnace_command(CLI::App& app) {
+    auto args = std::make_shared<FurnaceArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "furnace", "Directional albedo of a fiber model (white furnace test)");
+    cmd->add_option("--model", args->model, "Fiber model")
+        ->check(CLI::IsMember({"chiang"}))
+        ->capture_default_str();
+    cmd->add_option("--beta-m", args->beta_m, "Longitudinal roughness in [0.01, 1]")
+        ->capture_default_str();
+    cmd->add_option("--beta-n", args->beta_n, "Azimuthal roughness in [0.01, 1]")
+        ->capture_default_str();
+    cmd->add_option("--alpha", args->alpha, "Scale tilt in degrees, [-45, 45]")
+        ->capture_default_str();
+    cmd->add_option("--eta", args->eta, "Index of refraction, (1, 4]")
+        ->capture_default_str();
+    cmd->add_option("--sigma-a", args->sigma_a,
+                    "Absorption per unit radius: one value or R,G,B")
+        ->capture_default_str();
+    cmd->add_option("--color", args->color,
+                    "Set sigma_a from a multiple-scattering colour R,G,B in (0, 1]");
+    cmd->add_option("--melanin", args->melanin,
+                    "Set sigma_a from melanin: EUMELANIN[,PHEOMELANIN]");
+    cmd->add_option("--theta-o", args->theta_o, "Longitudinal angle of wo, degrees")
+        ->capture_default_str();
+    cmd->add_option("--samples", args->samples, "Monte Carlo samples")
+        ->capture_default_str();
+    cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
+    cmd->add_option("--estimator", args->estimator, "sampled (BCSDF sampling) or uniform")
+        ->check(CLI::IsMember({"sampled", "uniform"}))
+        ->capture_default_str();
+    cmd->add_flag("--sweep", args->sweep,
+                  "Report the beta_m x beta_n sweep with both estimators as a table");
+    cmd->add_option("--out", args->out, "Write the JSON here instead of standard output");
+    cmd->callback([args] {
+        if (args->sweep)
+            run_sweep(*args);
+        else
+            run_single(*args);
+    });
+}
+
+}  // namespace loom::app

@@ -1,0 +1,47 @@
+// loom: the command line of the Loom fabric appearance pipeline.
+
+#include <cstdio>
+#include <exception>
+
+#include <loom/core/error.h>
+#include <loom/core/log.h>
+#include <loom/core/parallel.h>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{
+        "Loom predicts how a woven fabric looks from the threads it is made of."};
+    app.name("loom");
+    app.require_subcommand(1);
+    app.fallthrough();  // global options may also follow the subcommand
+    int threads = 0;
+    bool quiet = false, verbose = false;
+    app.add_option("--threads", threads, "Worker threads (0 = all cores)")
+        ->check(CLI::NonNegativeNumber);
+    app.add_flag("-q,--quiet", quiet, "Warnings and errors only; no progress bars");
+    app.add_flag("-v,--verbose", verbose, "Debug messages");
+    app.parse_complete_callback([&] {
+        loom::init_logging(quiet     ? loom::Verbosity::Quiet
+                           : verbose ? loom::Verbosity::Verbose
+                                     : loom::Verbosity::Normal);
+        loom::set_thread_count(threads);
+    });
+    loom::app::add_furnace_command(app);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::Success& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "loom: error: %s (command line)\n", e.what());
+        return 2;
+    } catch (const loom::Error& e) {
+        std::fprintf(stderr, "loom: error: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "loom: internal error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

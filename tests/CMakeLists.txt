@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# loom_test_suite(NAME LABEL label SOURCES ... LIBS ...): one GoogleTest binary per module and
+# label. Label "fast" is the default suite (minutes in all); "slow" holds the long statistical
+# runs (pbrt's full sample counts), run separately.
+function(loom_test_suite name)
+    cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+    add_executable(${name} ${ARG_SOURCES})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main loom_warnings)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+loom_test_suite(core_tests LABEL fast
+    SOURCES core/atomic_file_test.cpp core/error_test.cpp core/parallel_test.cpp
+            core/progress_test.cpp core/rng_test.cpp
+    LIBS loom_core)
+
+loom_test_suite(math_tests LABEL fast
+    SOURCES math/bspline_test.cpp math/frame_test.cpp math/fresnel_test.cpp
+            math/sampling_test.cpp math/special_test.cpp math/spectrum_test.cpp
+    LIBS loom_math)
+
+loom_test_suite(fiber_tests LABEL fast
+    SOURCES fiber/chiang_derivative_test.cpp fiber/chiang_sampling_test.cpp
+            fiber/chiang_test.cpp fiber/fiber_frame_test.cpp fiber/furnace_test.cpp
+    LIBS loom_fiber)
+
+loom_test_suite(fiber_slow_tests LABEL slow
+    SOURCES fiber/chiang_slow_test.cpp
+    LIBS loom_fiber)
+
+loom_test_suite(app_tests LABEL fast
+    SOURCES apps/cli_test.cpp
+    LIBS loom_core nlohmann_json::nlohmann_json)
+target_compile_definitions(app_tests PRIVATE LOOM_EXE="$<TARGET_FILE:loom>")
+add_dependencies(app_tests loom)
