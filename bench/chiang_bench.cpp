@@ -40,40 +40,30 @@ fiber::ChiangBcsdf<Float, N> model() {
     return fiber::ChiangBcsdf<Float, N>(p);
 }
 
-template <int N>
-void BM_ChiangEval(benchmark::State& state) {
+/// Times \p op(model, query) over the fixed query set.
+template <int N, typename Op>
+void run(benchmark::State& state, const Op& op) {
     auto c = model<N>();
     const auto& q = queries();
     std::size_t i = 0;
-    for (auto _ : state) {
-        const Query& x = q[i++ & 4095];
-        benchmark::DoNotOptimize(c.eval(x.h, x.wo, x.wi));
-    }
+    for (auto _ : state) benchmark::DoNotOptimize(op(c, q[i++ & 4095]));
     state.SetItemsProcessed(state.iterations());
+}
+
+template <int N>
+void BM_ChiangEval(benchmark::State& state) {
+    run<N>(state, [](const auto& c, const Query& x) { return c.eval(x.h, x.wo, x.wi); });
 }
 
 template <int N>
 void BM_ChiangSample(benchmark::State& state) {
-    auto c = model<N>();
-    const auto& q = queries();
-    std::size_t i = 0;
-    for (auto _ : state) {
-        const Query& x = q[i++ & 4095];
-        benchmark::DoNotOptimize(c.sample(x.h, x.wo, x.uc, x.u));
-    }
-    state.SetItemsProcessed(state.iterations());
+    run<N>(state,
+           [](const auto& c, const Query& x) { return c.sample(x.h, x.wo, x.uc, x.u); });
 }
 
 template <int N>
 void BM_ChiangPdf(benchmark::State& state) {
-    auto c = model<N>();
-    const auto& q = queries();
-    std::size_t i = 0;
-    for (auto _ : state) {
-        const Query& x = q[i++ & 4095];
-        benchmark::DoNotOptimize(c.pdf(x.h, x.wo, x.wi));
-    }
-    state.SetItemsProcessed(state.iterations());
+    run<N>(state, [](const auto& c, const Query& x) { return c.pdf(x.h, x.wo, x.wi); });
 }
 
 BENCHMARK(BM_ChiangEval<1>)->Name("chiang/eval/float");

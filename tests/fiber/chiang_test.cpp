@@ -39,28 +39,22 @@ TEST(Chiang, RejectsOutOfRangeParameters) {
             EXPECT_EQ(e.message().rfind(name, 0), 0u) << e.message();
         }
     };
-    auto p = params(0.3, 0.3);
-    auto bad = p;
-    bad.beta_m = 0;
-    rejects(bad, "beta_m");
-    bad = p;
-    bad.beta_n = 1.5;
-    rejects(bad, "beta_n");
-    bad = p;
-    bad.eta = std::nan("");
-    rejects(bad, "eta");
-    bad = p;
-    bad.eta = 1;
-    rejects(bad, "eta");
-    bad = p;
-    bad.alpha = 60;
-    rejects(bad, "alpha");
-    bad = p;
-    bad.sigma_a = S(0.1, -1.0, 0.1);
-    rejects(bad, "sigma_a");
-    bad = p;
-    bad.sigma_a = S(INFINITY);
-    rejects(bad, "sigma_a");
+    using P = ChiangParams<double, 3>;
+    const std::pair<const char*, void (*)(P&)> cases[] = {
+        {"beta_m", [](P& p) { p.beta_m = 0; }},
+        {"beta_n", [](P& p) { p.beta_n = 1.5; }},
+        {"eta", [](P& p) { p.eta = std::nan(""); }},
+        {"eta", [](P& p) { p.eta = 1; }},
+        {"alpha", [](P& p) { p.alpha = 60; }},
+        {"sigma_a", [](P& p) { p.sigma_a = S(0.1, -1.0, 0.1); }},
+        {"sigma_a", [](P& p) { p.sigma_a = S(INFINITY); }},
+    };
+    const P p = params(0.3, 0.3);
+    for (const auto& [name, spoil] : cases) {
+        P bad = p;
+        spoil(bad);
+        rejects(bad, name);
+    }
     EXPECT_NO_THROW(Chiang{p});
 }
 

@@ -31,14 +31,21 @@ constexpr T uniform_disk_pdf() {
     return T(InvPi);
 }
 
+namespace detail {
+/// The unit vector with cos(theta) = z around +z and azimuth 2 pi u.
+template <typename T>
+Vec3<T> direction_from_z(T z, T u) {
+    using std::cos, std::sin;
+    T r = safe_sqrt(T(1) - z * z);
+    T phi = T(2 * Pi) * u;
+    return {r * cos(phi), r * sin(phi), z};
+}
+}  // namespace detail
+
 /// Uniform direction on the unit sphere; pdf 1/(4 pi).
 template <typename T>
 Vec3<T> sample_uniform_sphere(Point2<T> u) {
-    using std::cos, std::sin;
-    T z = T(1) - T(2) * u.x;
-    T r = safe_sqrt(T(1) - z * z);
-    T phi = T(2 * Pi) * u.y;
-    return {r * cos(phi), r * sin(phi), z};
+    return detail::direction_from_z(T(1) - T(2) * u.x, u.y);
 }
 template <typename T>
 constexpr T uniform_sphere_pdf() {
@@ -48,11 +55,7 @@ constexpr T uniform_sphere_pdf() {
 /// Uniform direction on the hemisphere z >= 0; pdf 1/(2 pi).
 template <typename T>
 Vec3<T> sample_uniform_hemisphere(Point2<T> u) {
-    using std::cos, std::sin;
-    T z = u.x;
-    T r = safe_sqrt(T(1) - z * z);
-    T phi = T(2 * Pi) * u.y;
-    return {r * cos(phi), r * sin(phi), z};
+    return detail::direction_from_z(u.x, u.y);
 }
 template <typename T>
 constexpr T uniform_hemisphere_pdf() {
@@ -76,11 +79,7 @@ T cosine_hemisphere_pdf(T cos_theta) {
 /// pdf 1 / (2 pi (1 - cos_theta_max)).
 template <typename T>
 Vec3<T> sample_uniform_cone(Point2<T> u, T cos_theta_max) {
-    using std::cos, std::sin;
-    T cos_theta = (T(1) - u.x) + u.x * cos_theta_max;
-    T sin_theta = safe_sqrt(T(1) - cos_theta * cos_theta);
-    T phi = T(2 * Pi) * u.y;
-    return {sin_theta * cos(phi), sin_theta * sin(phi), cos_theta};
+    return detail::direction_from_z((T(1) - u.x) + u.x * cos_theta_max, u.y);
 }
 template <typename T>
 T uniform_cone_pdf(T cos_theta_max) {
