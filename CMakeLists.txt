@@ -25,6 +25,8 @@ target_compile_options(loom_warnings INTERFACE
 add_library(loom_options INTERFACE)
 target_compile_definitions(loom_options INTERFACE
     $<$<BOOL:${LOOM_FLOAT_AS_DOUBLE}>:LOOM_FLOAT_AS_DOUBLE>)
+# No errno from math functions: lets sqrt and friends vectorise; Loom never reads errno.
+target_compile_options(loom_options INTERFACE -fno-math-errno)
 
 find_package(TBB REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -38,6 +40,8 @@ find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
 add_subdirectory(src/loom/core)
 add_subdirectory(src/loom/math)
 add_subdirectory(src/loom/fiber)
+add_subdirectory(src/loom/sim2d)
+add_subdirectory(src/loom/io)
 add_subdirectory(apps/loom)
 
 if(LOOM_BUILD_TESTS)

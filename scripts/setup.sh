@@ -15,6 +15,7 @@ packages=(
     build-essential cmake ninja-build pkg-config clang-format
     libtbb-dev libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
     libpcg-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
+    python3-matplotlib python3-numpy
 )
 
 missing=()

@@ -31,6 +31,15 @@ loom_test_suite(fiber_slow_tests LABEL slow
     SOURCES fiber/chiang_slow_test.cpp
     LIBS loom_fiber)
 
+loom_test_suite(sim2d_tests LABEL fast
+    SOURCES sim2d/circle_grid_test.cpp sim2d/cross_section_test.cpp
+            sim2d/simulation_test.cpp
+    LIBS loom_sim2d)
+
+loom_test_suite(io_tests LABEL fast
+    SOURCES io/circles_file_test.cpp io/sim2d_json_test.cpp
+    LIBS loom_io)
+
 loom_test_suite(app_tests LABEL fast
     SOURCES apps/cli_test.cpp
     LIBS loom_core nlohmann_json::nlohmann_json)

@@ -1,8 +1,12 @@
 add_executable(loom
-    commands.h
+    arguments.cpp  arguments.h
+                   commands.h
     furnace_command.cpp
     main.cpp
+    sim2d_command.cpp
 )
-target_link_libraries(loom PRIVATE loom_fiber loom_core CLI11::CLI11 nlohmann_json::nlohmann_json
-    loom_warnings)
+target_link_libraries(loom PRIVATE loom_io loom_sim2d loom_fiber loom_core CLI11::CLI11
+    nlohmann_json::nlohmann_json loom_warnings)
+# --plot runs the matplotlib script from the source tree.
+target_compile_definitions(loom PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(loom PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

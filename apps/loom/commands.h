@@ -8,5 +8,6 @@ namespace loom::app {
 /// inputs, calls one library entry point and writes its outputs. A callback reports bad
 /// input by throwing loom::Error.
 void add_furnace_command(CLI::App& app);
+void add_sim2d_command(CLI::App& app);
 
 }  // namespace loom::app

@@ -1,7 +1,6 @@
 // loom furnace: the white-furnace report of a fiber model.
 
 #include <cstdio>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,6 +13,7 @@
 #include <loom/core/timer.h>
 #include <loom/fiber/furnace.h>
 
+#include "arguments.h"
 #include "commands.h"
 
 namespace loom::app {
@@ -29,32 +29,6 @@ struct FurnaceArgs {
     bool sweep = false;
     std::string out;
 };
-
-/// "a" or "a,b,c" -> 1 or 3 finite numbers; \p flag names the option in errors.
-std::vector<double> parse_list(const std::string& text, const std::string& flag) {
-    std::vector<double> values;
-    std::stringstream in(text);
-    for (std::string item; std::getline(in, item, ',');) {
-        std::size_t used = 0;
-        double v = 0;
-        try {
-            v = std::stod(item, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        require(used == item.size() && !item.empty(),
-                fmt::format("'{}' is not a number", item), flag);
-        values.push_back(v);
-    }
-    return values;
-}
-
-RGB parse_rgb(const std::string& text, const std::string& flag) {
-    std::vector<double> v = parse_list(text, flag);
-    require(v.size() == 1 || v.size() == 3,
-            fmt::format("expected one value or R,G,B, got '{}'", text), flag);
-    return v.size() == 1 ? RGB(Float(v[0])) : RGB(Float(v[0]), Float(v[1]), Float(v[2]));
-}
 
 fiber::ChiangParams<Float, 3> chiang_params(const FurnaceArgs& a, double beta_m,
                                             double beta_n) {
@@ -75,11 +49,6 @@ fiber::ChiangParams<Float, 3> chiang_params(const FurnaceArgs& a, double beta_m,
         p.sigma_a = parse_rgb(a.sigma_a, "--sigma-a");
     }
     return p;
-}
-
-/// A Float as the shortest decimal that reads back to it (1.55, not 1.5499999523).
-double shortest(Float x) {
-    return std::stod(fmt::format("{}", x));
 }
 
 nlohmann::ordered_json to_json(const RGB& c) {

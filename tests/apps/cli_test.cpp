@@ -89,6 +89,32 @@ TEST(Cli, OutOfRangeParametersGiveOneLineAndExitCode2) {
     expect_one_line_error(run("nosuchcommand"), "command line");
 }
 
+TEST(Cli, Sim2dWritesTheSchemaAndIsReproducibleAcrossThreads) {
+    std::string args =
+        "sim2d --fibers random --fiber-radius 2 --configs 2 --rays 3000 "
+        "--sigma-a 0,0.1 --bins 36 --seed 4 -q";
+    CliRun one = run(args + " --threads 1"), two = run(args + " --threads 2");
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    EXPECT_EQ(one.out, two.out);  // byte for byte
+    auto j = nlohmann::json::parse(one.out);
+    EXPECT_EQ(j["schema"], "loom.sim2d/1");
+    EXPECT_EQ(j["results"].size(), 2u);
+    EXPECT_EQ(j["results"][0]["fiber_radius"], 2.0);
+}
+
+TEST(Cli, Sim2dBadFlagsGiveOneLineAndExitCode2) {
+    expect_one_line_error(run("sim2d --fibers random --fiber-radius 10"), "fiber radius");
+    expect_one_line_error(run("sim2d --fibers random --fiber-radius 12,1"),
+                          "fiber radius");
+    expect_one_line_error(run("sim2d --sigma-a 0,-1"), "sigma_a");
+    expect_one_line_error(run("sim2d --rays 0"), "rays");
+    expect_one_line_error(run("sim2d --theta-i 90"), "theta_i");
+    expect_one_line_error(run("sim2d --sigma-a 0,,1"), "--sigma-a");
+    expect_one_line_error(run("sim2d --fibers /no/such/circles.txt"),
+                          "/no/such/circles.txt");
+    expect_one_line_error(run("sim2d --bins 0"), "bins");
+}
+
 TEST(Cli, OutWritesTheJsonFile) {
     auto path = std::filesystem::temp_directory_path()
                 / ("loom_cli_out_" + std::to_string(::getpid()) + ".json");

@@ -1,0 +1,153 @@
+// loom sim2d: light through the cross-section of a thread (supplement sec. 1.2).
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <loom/core/atomic_file.h>
+#include <loom/core/error.h>
+#include <loom/core/interrupt.h>
+#include <loom/core/timer.h>
+#include <loom/io/circles_file.h>
+#include <loom/io/sim2d_json.h>
+#include <memory>
+
+#include "arguments.h"
+#include "commands.h"
+
+namespace loom::app {
+
+namespace {
+
+struct Sim2dArgs {
+    std::string fibers = "single";
+    double thread_radius = 10;
+    bool thread_radius_given = false;
+    std::string fiber_radius = "1";
+    std::string sigma_a = "0", theta_i = "0";
+    std::string out, plot;
+    sim2d::Sim2dParams params;
+};
+
+sim2d::Sim2dParams make_params(Sim2dArgs& a) {
+    sim2d::Sim2dParams p = a.params;
+    p.thread_radius = a.thread_radius;
+    p.sigma_a = parse_list(a.sigma_a, "--sigma-a");
+    p.theta_i_deg = parse_list(a.theta_i, "--theta-i");
+    if (a.fibers == "single") {
+        p.fibers = sim2d::FiberSource::Single;
+    } else if (a.fibers == "random") {
+        p.fibers = sim2d::FiberSource::Random;
+        p.fiber_radii = parse_list(a.fiber_radius, "--fiber-radius");
+    } else {
+        p.fibers = sim2d::FiberSource::Given;
+        p.given = io::read_circles_file(
+            a.fibers, a.thread_radius_given ? std::optional(a.thread_radius) : std::nullopt);
+    }
+    return p;
+}
+
+/// The figure for a run: a single circle's lobes (first theta_i and sigma_a), else every
+/// curve.
+void plot(const std::string& json_path, const std::string& png,
+          const sim2d::Sim2dParams& params) {
+    const bool single = params.fibers == sim2d::FiberSource::Single;
+    const std::string script = std::string(LOOM_SOURCE_DIR) + "/scripts/plot/sim2d.py";
+    const char* python = ::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+    std::string kind = single ? fmt::format("fig3 --theta-i {} --sigma-a {}",
+                                            params.theta_i_deg[0], params.sigma_a[0])
+                              : "curves";
+    std::string cmd =
+        fmt::format("'{}' '{}' {} '{}' '{}'", python, script, kind, png, json_path);
+    spdlog::info("plotting: {}", cmd);
+    require(std::system(cmd.c_str()) == 0,
+            "plotting failed (it needs python3-matplotlib; scripts/setup.sh installs it)",
+            "--plot " + png);
+}
+
+void run(Sim2dArgs& a) {
+    sim2d::Sim2dParams params = make_params(a);
+    params.validate();
+    if (params.fibers != sim2d::FiberSource::Random && params.configs != 500)
+        spdlog::warn("--configs applies to random packings only; the cross-section is fixed");
+
+    InterruptGuard interrupt;
+    Timer timer;
+    sim2d::Sim2dRun run = sim2d::simulate(params, &interrupt.flag());
+    std::string text = io::sim2d_to_json(params, a.fibers, run).dump() + "\n";
+
+    for (const sim2d::Sim2dResult& r : run.results)
+        spdlog::info("r = {}, theta_i = {} deg, sigma_a = {}: scattered {:.4f}, "
+                     "unscattered {:.4f}, absorbed {:.4f}, lost {:.2e} ({} rays)",
+                     r.fiber_radius ? fmt::format("{}", *r.fiber_radius) : "single",
+                     r.theta_i_deg, r.sigma_a,
+                     1 - r.absorbed - r.lost - (params.include_unscattered ? 0 : r.unscattered),
+                     r.unscattered, r.absorbed, r.lost, r.rays);
+    spdlog::info("{} results in {:.1f} s", run.results.size(), timer.seconds());
+
+    std::string json_path = a.out;
+    if (!a.out.empty()) {
+        write_file_atomic(a.out, text);
+    } else if (a.plot.empty()) {
+        std::fputs(text.c_str(), stdout);
+    } else {
+        json_path = (std::filesystem::temp_directory_path() /
+                     fmt::format("loom-sim2d-{}.json", ::getpid()))
+                        .string();
+        write_file_atomic(json_path, text);
+    }
+    if (!run.complete)
+        spdlog::warn("interrupted: wrote the {} results that finished{}", run.results.size(),
+                     a.out.empty() ? "" : " to " + a.out);
+    if (!a.plot.empty() && !run.results.empty())
+        plot(json_path, a.plot, params);
+    if (a.out.empty() && !a.plot.empty()) std::filesystem::remove(json_path);
+}
+
+}  // namespace
+
+void add_sim2d_command(CLI::App& app) {
+    auto a = std::make_shared<Sim2dArgs>();
+    sim2d::Sim2dParams& p = a->params;
+    CLI::App* cmd = app.add_subcommand(
+        "sim2d", "Monte Carlo light transport through the cross-section of a thread");
+    cmd->add_option("--fibers", a->fibers,
+                    "single (one circle of radius R), random (packings), or a file of "
+                    "circles 'x y r' per line")
+        ->capture_default_str();
+    cmd->add_option("--thread-radius", a->thread_radius,
+                    "R, the thread's radius (for a file: default encloses all fibers)")
+        ->capture_default_str()
+        ->each([a](const std::string&) { a->thread_radius_given = true; });
+    cmd->add_option("--fiber-radius", a->fiber_radius, "r, one or a comma list (random)")
+        ->capture_default_str();
+    cmd->add_option("--gap", p.gap, "d, minimum gap between fibers (random)")
+        ->capture_default_str();
+    cmd->add_option("--attempts", p.attempts, "M, placement attempts (random)")
+        ->capture_default_str();
+    cmd->add_option("--configs", p.configs, "Random packings per fiber radius")
+        ->capture_default_str();
+    cmd->add_option("--rays", p.rays, "Rays per configuration")->capture_default_str();
+    cmd->add_option("--eta", p.eta, "Fiber index of refraction")->capture_default_str();
+    cmd->add_option("--sigma-a", a->sigma_a,
+                    "Absorption coefficients per unit length, comma list (one trace)")
+        ->capture_default_str();
+    cmd->add_option("--theta-i", a->theta_i, "Longitudinal incidence angles, degrees, list")
+        ->capture_default_str();
+    cmd->add_option("--bins", p.bins, "Azimuthal bins over [-180, 180) degrees")
+        ->capture_default_str();
+    cmd->add_option("--seed", p.seed, "Random seed")->capture_default_str();
+    cmd->add_option("--max-interactions", p.max_interactions,
+                    "Interface events after which a ray counts as lost")
+        ->capture_default_str();
+    cmd->add_flag("--include-unscattered", p.include_unscattered,
+                  "Put rays that miss every fiber into the forward bin");
+    cmd->add_option("--out", a->out, "Write the loom.sim2d/1 JSON here (default: stdout)");
+    cmd->add_option("--plot", a->plot, "Also draw the distributions into this PNG");
+    cmd->callback([a] { run(*a); });
+}
+
+}  // namespace loom::app

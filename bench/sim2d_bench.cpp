@@ -1,0 +1,36 @@
+// Rays per second of the 2D cross-section tracer, one thread, at the packings of the
+// supplement's Fig. 5 (R = 10, d = 0.05, M = 20000). Six sigma_a are tallied per ray in a
+// real run; here only the trace is timed (bench/BENCHMARKS.md has the whole-run numbers).
+
+#include <benchmark/benchmark.h>
+#include <loom/sim2d/circle_grid.h>
+#include <loom/sim2d/tracer.h>
+
+namespace {
+
+using namespace loom;
+
+void BM_Sim2dTrace(benchmark::State& state) {
+    const double r = double(state.range(0)) / 10;
+    Rng pack_rng(7, 0);
+    sim2d::CrossSection cs = r >= 10 ? sim2d::single_circle(10)
+                                     : sim2d::random_packing({10, r, 0.05, 20000}, pack_rng);
+    sim2d::CircleGrid grid(cs);
+    sim2d::Optics optics(1.55, 0);
+    Rng rng(1, 0);
+    long long interactions = 0, i = 0;
+    for (auto _ : state) {
+        float y = -10 + 20 * float((double(i++ % 1000003) + 0.5) / 1000003);
+        sim2d::RayPath path = trace_ray(grid, optics, y, rng, 1000);
+        interactions += path.chords;
+        benchmark::DoNotOptimize(path);
+    }
+    state.SetItemsProcessed(state.iterations());
+    state.counters["fibers"] = double(cs.fibers.size());
+    state.counters["chords/ray"] = double(interactions) / double(state.iterations());
+    state.counters["grid"] = grid.resolution();
+    state.counters["block_fill"] = grid.block_fill();
+}
+BENCHMARK(BM_Sim2dTrace)->Name("sim2d/trace/r")->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Arg(100);
+
+}  // namespace

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Regenerates the documentation figures from fresh `loom` runs.
+#
+#   scripts/figures.sh sim2d [--quick]
+#
+# sim2d: runs `loom sim2d` for the single circle and for random fiber packings (data in
+# out/figures/), then plots docs/figures/sim2d_fig{3,4,5}.png (Figs. 3-5 of the Xia et al.
+# supplement) with scripts/plot/sim2d.py. --quick divides the packing configurations by 50
+# and the rays by 10, for a fast preview.
+#
+# Environment: BUILD_DIR (default build), PYTHON (default /usr/bin/python3, which has
+# Debian's python3-matplotlib and python3-numpy).
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+usage="usage: scripts/figures.sh sim2d [--quick]"
+
+build_dir="$(realpath -m "${BUILD_DIR:-$root/build}")"
+loom="$build_dir/loom"
+python="${PYTHON:-/usr/bin/python3}"
+
+sim2d() {
+    local configs=500 rays=1000000
+    if [[ "${1:-}" == "--quick" ]]; then
+        configs=$((configs / 50))
+        rays=$((rays / 10))
+    fi
+    [[ -x "$loom" ]] || { echo "figures: error: $loom not found (build Loom first)" >&2; exit 2; }
+    local sigma_a=0,0.02,0.05,0.1,0.2,0.5
+    local single=out/figures/sim2d_single.json random=out/figures/sim2d_random.json
+    mkdir -p out/figures docs/figures
+
+    echo "figures: writing $single"
+    "$loom" sim2d --fibers single --thread-radius 10 --rays "$rays" --sigma-a "$sigma_a" \
+        --bins 360 --seed 1 --out "$single"
+    echo "figures: writing $random"
+    "$loom" sim2d --fibers random --thread-radius 10 --fiber-radius 0.5,1,1.5,2,2.5,3,3.5,4 \
+        --gap 0.05 --attempts 20000 --configs "$configs" --rays "$rays" --sigma-a "$sigma_a" \
+        --bins 360 --seed 1 --out "$random"
+
+    local plot=("$python" scripts/plot/sim2d.py)
+    echo "figures: writing docs/figures/sim2d_fig3.png"
+    "${plot[@]}" fig3 docs/figures/sim2d_fig3.png "$single"
+    echo "figures: writing docs/figures/sim2d_fig4.png"
+    "${plot[@]}" fig4 docs/figures/sim2d_fig4.png "$single" "$random" --sigma-a 0 --radii 0.5,1,2,4
+    echo "figures: writing docs/figures/sim2d_fig5.png"
+    "${plot[@]}" fig5 docs/figures/sim2d_fig5.png "$single" "$random"
+}
+
+cd "$root"
+case "${1:-}" in
+    sim2d)
+        shift
+        if (($# > 1)) || [[ $# -eq 1 && "$1" != "--quick" ]]; then
+            echo "$usage" >&2
+            exit 2
+        fi
+        sim2d "$@"
+        ;;
+    *)
+        echo "$usage" >&2
+        exit 2
+        ;;
+esac

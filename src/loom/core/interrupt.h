@@ -1,0 +1,22 @@
+#pragma once
+
+#include <atomic>
+
+namespace loom {
+
+/// \brief While alive, turns the first Ctrl-C (SIGINT) into a request to stop: flag()
+/// becomes true and long loops that watch it finish their current unit of work and
+/// return what they have, so finished work can be written. A second Ctrl-C ends the
+/// process as usual. The previous handler is restored on destruction.
+class InterruptGuard {
+public:
+    InterruptGuard();
+    ~InterruptGuard();
+    InterruptGuard(const InterruptGuard&) = delete;
+    InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+    const std::atomic<bool>& flag() const;
+    bool interrupted() const { return flag().load(); }
+};
+
+}  // namespace loom

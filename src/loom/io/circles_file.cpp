@@ -1,0 +1,43 @@
+#include <loom/core/error.h>
+#include <loom/io/circles_file.h>
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+
+namespace loom::io {
+
+sim2d::CrossSection read_circles_file(const std::filesystem::path& path,
+                                      std::optional<double> boundary_radius) {
+    const std::string file = path.string();
+    std::ifstream in(path);
+    require(bool(in), "cannot open the circles file", file);
+    sim2d::CrossSection section;
+    std::string line;
+    for (int line_no = 1; std::getline(in, line); ++line_no) {
+        if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+        std::istringstream fields(line);
+        std::string first;
+        if (!(fields >> first)) continue;  // blank
+        fields.clear();
+        fields.seekg(0);
+        double x, y, r;
+        std::string extra;
+        bool ok = bool(fields >> x >> y >> r) && !(fields >> extra);
+        require(ok && std::isfinite(x) && std::isfinite(y) && std::isfinite(r) && r > 0,
+                "expected 'x y r' with finite numbers and r > 0, got '" + line + "'",
+                fmt::format("{}:{}", file, line_no));
+        section.fibers.push_back({x, y, r});
+    }
+    require(in.eof(), "read error", file);
+    require(!section.fibers.empty(), "no circles in the file", file);
+    double enclosing = 0;
+    for (const sim2d::Circle& c : section.fibers)
+        enclosing = std::max(enclosing, std::hypot(c.x, c.y) + c.r);
+    section.boundary_radius = boundary_radius.value_or(enclosing);
+    sim2d::validate(section, file);
+    return section;
+}
+
+}  // namespace loom::io

@@ -1,0 +1,76 @@
+#pragma once
+
+#include <loom/sim2d/cross_section.h>
+
+#include <array>
+#include <atomic>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace loom::sim2d {
+
+/// Which cross-sections are traced.
+enum class FiberSource {
+    Single,  ///< one circle of radius R: the single-fiber reference
+    Random,  ///< random packings, one set per fiber radius, `configs` packings each
+    Given,   ///< one given cross-section (e.g. read from a circles file)
+};
+
+/// \brief Everything a sim2d run depends on (DESIGN.md, sim2d geometry and units).
+struct Sim2dParams {
+    FiberSource fibers = FiberSource::Single;
+    CrossSection given;                ///< the cross-section for FiberSource::Given
+    double thread_radius = 10;         ///< R (Single, Random)
+    std::vector<double> fiber_radii;   ///< r per setting (Random)
+    double gap = 0.05;                 ///< d (Random)
+    int attempts = 20000;              ///< M (Random)
+    int configs = 500;                 ///< packings per fiber radius (Random; else 1)
+    long long rays = 1'000'000;        ///< rays per configuration
+    double eta = 1.55;
+    std::vector<double> sigma_a = {0};      ///< absorption per unit length, all in one trace
+    std::vector<double> theta_i_deg = {0};  ///< longitudinal incidence angles
+    int bins = 360;
+    std::uint64_t seed = 0;
+    bool include_unscattered = false;  ///< put unscattered rays into the phi = 0 bin
+    int max_interactions = 1000;       ///< interface events before a ray counts as lost
+
+    /// Throws Error naming the first parameter out of range.
+    void validate() const;
+    /// Packings traced per fiber radius: `configs` for Random, 1 otherwise.
+    int effective_configs() const { return fibers == FiberSource::Random ? configs : 1; }
+};
+
+/// The distribution for one (fiber radius, theta_i, sigma_a).
+struct Sim2dResult {
+    std::optional<double> fiber_radius;  ///< nullopt for the single circle / given section
+    double theta_i_deg = 0;
+    double sigma_a = 0;
+    /// Energy per radian per incident ray; bin k covers [-pi + k 2pi/N, -pi + (k+1) 2pi/N).
+    std::vector<double> intensity;
+    /// Single circle only: R, TT, TRT and higher orders, by internal chords.
+    std::optional<std::array<std::vector<double>, 4>> lobes;
+    double unscattered = 0;  ///< fraction of rays that hit no fiber
+    double absorbed = 0;     ///< fraction of energy absorbed
+    double lost = 0;         ///< fraction of energy stopped by the interaction cap
+    double mean_fibers = 0;  ///< fibers per cross-section, averaged over configurations
+    double packing_fraction = 0;
+    long long rays = 0;      ///< rays traced for this result
+};
+
+struct Sim2dRun {
+    std::vector<Sim2dResult> results;
+    bool complete = true;  ///< false if stopped early; results then hold what finished
+};
+
+/// \brief Runs the cross-section simulation: for every fiber radius (or the single or given
+/// section) and every theta_i, traces `configs` x `rays` rays, tallying every sigma_a from
+/// the same paths (a ray's weight is exp(-sigma_a L) for its in-fiber 3D length L).
+///
+/// Work is split into (configuration, ray batch) units, each with its own RNG stream, and
+/// tallied in fixed point, so the result depends on the seed only, not on the thread
+/// count. If \p stop becomes true, units not yet started are skipped and the run returns
+/// what finished, normalised by the rays actually traced, with complete = false.
+Sim2dRun simulate(const Sim2dParams& params, const std::atomic<bool>* stop = nullptr);
+
+}  // namespace loom::sim2d

@@ -1,0 +1,233 @@
+#include <gtest/gtest.h>
+#include <loom/core/error.h>
+#include <loom/core/parallel.h>
+#include <loom/sim2d/simulation.h>
+#include <loom/sim2d/tracer.h>
+
+#include <cmath>
+
+namespace loom::sim2d {
+
+namespace {
+
+constexpr double k_pi = 3.14159265358979323846;
+
+double fresnel(double cos_i, double eta) {
+    double sin_t2 = (1 - cos_i * cos_i) / (eta * eta);
+    if (sin_t2 >= 1) return 1;
+    double cos_t = std::sqrt(1 - sin_t2);
+    double rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+    double rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+    return (rs * rs + rp * rp) / 2;
+}
+
+/// The exact single-circle distribution, written independently of the tracer: for an
+/// incident offset b = y / R, gamma = asin b, gamma_t = asin(b / eta'), lobe p leaves at
+/// phi_s = pi - 2 gamma + p (2 gamma_t - pi) with energy A_0 = F, A_p = (1-F)^2 F^(p-1) T^p,
+/// T = exp(-sigma_a 2 R cos(gamma_t) / cos(theta_t)). Integrated over b by the midpoint
+/// rule. Returns [lobe (0..3 = R, TT, TRT, higher)][bin] in intensity units.
+std::array<std::vector<double>, 4> exact_single_circle(double R, double eta, double sigma_a,
+                                                       double theta_i, int bins) {
+    const double eta_p = std::sqrt(eta * eta - std::sin(theta_i) * std::sin(theta_i)) /
+                         std::cos(theta_i);
+    const double cos_theta_t = std::sqrt(1 - std::pow(std::sin(theta_i) / eta, 2));
+    std::array<std::vector<double>, 4> out;
+    for (auto& v : out) v.assign(std::size_t(bins), 0.0);
+    const int n = 400000;
+    const double dphi = 2 * k_pi / bins;
+    for (int i = 0; i < n; ++i) {
+        double b = -1 + 2 * (i + 0.5) / n;
+        double gamma = std::asin(b), gamma_t = std::asin(b / eta_p);
+        double F = fresnel(std::cos(theta_i) * std::cos(gamma), eta);
+        double T = std::exp(-sigma_a * 2 * R * std::cos(gamma_t) / cos_theta_t);
+        double energy = F;
+        for (int p = 0; p < 40; ++p) {
+            if (p == 1) energy = (1 - F) * (1 - F) * T;
+            if (p >= 2) energy *= F * T;
+            double phi = k_pi - 2 * gamma + p * (2 * gamma_t - k_pi);
+            phi = std::remainder(phi, 2 * k_pi);  // [-pi, pi]
+            int bin = std::min(bins - 1, int((phi + k_pi) / dphi));
+            out[std::size_t(std::min(p, 3))][std::size_t(bin)] += energy * (1.0 / n) / dphi;
+        }
+    }
+    return out;
+}
+
+Sim2dParams single(double sigma_a, double theta_i_deg, long long rays, int bins) {
+    Sim2dParams p;
+    p.fibers = FiberSource::Single;
+    p.thread_radius = 10;
+    p.rays = rays;
+    p.bins = bins;
+    p.sigma_a = {sigma_a};
+    p.theta_i_deg = {theta_i_deg};
+    p.seed = 11;
+    return p;
+}
+
+Sim2dParams random(std::vector<double> radii, int configs, long long rays) {
+    Sim2dParams p;
+    p.fibers = FiberSource::Random;
+    p.fiber_radii = std::move(radii);
+    p.configs = configs;
+    p.rays = rays;
+    p.bins = 72;
+    p.seed = 3;
+    return p;
+}
+
+/// Fraction of scattered energy leaving backwards (|phi_s| > 90 degrees).
+double backscatter(const Sim2dResult& r) {
+    double back = 0, total = 0;
+    const int bins = int(r.intensity.size());
+    for (int k = 0; k < bins; ++k) {
+        double phi = -k_pi + (k + 0.5) * 2 * k_pi / bins;
+        total += r.intensity[k];
+        if (std::abs(phi) > k_pi / 2) back += r.intensity[k];
+    }
+    return back / total;
+}
+
+void expect_matches_exact(const Sim2dResult& sim, const std::array<std::vector<double>, 4>& exact,
+                          long long rays) {
+    const int bins = int(sim.intensity.size());
+    const double dphi = 2 * k_pi / bins;
+    ASSERT_TRUE(sim.lobes);
+    for (int lobe = 0; lobe < 4; ++lobe)
+        for (int k = 0; k < bins; ++k) {
+            double e = exact[lobe][k], s = (*sim.lobes)[lobe][k];
+            // Monte Carlo error: weights <= 1, so the variance of a bin's mass is at most
+            // its mean over the ray count.
+            double sigma = std::sqrt(e * dphi / double(rays)) / dphi;
+            EXPECT_NEAR(s, e, 5 * sigma + 2e-4) << "lobe " << lobe << " bin " << k;
+        }
+    for (int k = 0; k < bins; ++k) {
+        double e = exact[0][k] + exact[1][k] + exact[2][k] + exact[3][k];
+        EXPECT_NEAR(sim.intensity[k], e, 5 * std::sqrt(e * dphi / double(rays)) / dphi + 2e-4);
+    }
+}
+
+}  // namespace
+
+TEST(Sim2d, SingleCircleMatchesTheExactLobeIntegral) {
+    const long long rays = 400000;
+    Sim2dRun run = simulate(single(0.02, 0, rays, 90));
+    ASSERT_EQ(run.results.size(), 1u);
+    expect_matches_exact(run.results[0], exact_single_circle(10, 1.55, 0.02, 0, 90), rays);
+}
+
+// Oblique incidence: Bravais index in the plane, real eta in Fresnel, 3D path lengths.
+TEST(Sim2d, ObliqueSingleCircleMatchesTheExactLobeIntegral) {
+    const long long rays = 400000;
+    const double theta = 40;
+    Sim2dRun run = simulate(single(0.02, theta, rays, 90));
+    expect_matches_exact(run.results[0],
+                         exact_single_circle(10, 1.55, 0.02, theta * k_pi / 180, 90), rays);
+}
+
+TEST(Sim2d, NormalIncidenceIsThePlain2DTrace) {
+    Optics o(1.55, 0);
+    EXPECT_EQ(o.eta_p, 1.55f);
+    EXPECT_EQ(o.cos_theta, 1.0f);
+    EXPECT_EQ(o.inv_cos_theta_t, 1.0f);
+    Optics oblique(1.55, 0.6);
+    EXPECT_GT(oblique.eta_p, 1.55f);  // the Bravais index grows with theta
+}
+
+TEST(Sim2d, AllAbsorptionLevelsComeFromOneTrace) {
+    Sim2dParams p = single(0, 0, 100000, 72);
+    p.sigma_a = {0, 0.05};
+    Sim2dRun both = simulate(p);
+    p.sigma_a = {0.05};
+    Sim2dRun alone = simulate(p);
+    // Same paths (the reflect/refract choices ignore sigma_a): identical tallies.
+    EXPECT_EQ(both.results[1].intensity, alone.results[0].intensity);
+}
+
+TEST(Sim2d, EnergyIsConservedWithoutAbsorption) {
+    Sim2dRun run = simulate(random({0.5, 2.0}, 4, 50000));
+    for (const Sim2dResult& r : run.results) {
+        double scattered = 0;
+        for (double v : r.intensity) scattered += v * 2 * k_pi / 72;
+        EXPECT_NEAR(scattered + r.unscattered + r.lost, 1, 1e-6);
+        EXPECT_LT(r.absorbed, 1e-6);
+        EXPECT_LT(r.lost, 1e-4);  // the interaction cap almost never bites
+        EXPECT_GT(r.unscattered, 0);  // gaps between fibers let some light through
+        EXPECT_GT(r.mean_fibers, 1);
+    }
+}
+
+TEST(Sim2d, BackscatterGrowsAsFibersShrinkAndManyFibersApproachOne) {
+    Sim2dRun single_run = simulate(single(0, 0, 200000, 72));
+    Sim2dRun multi = simulate(random({1.0, 2.0, 4.0, 9.9}, 8, 100000));
+    double b_single = backscatter(single_run.results[0]);
+    double b1 = backscatter(multi.results[0]), b2 = backscatter(multi.results[1]);
+    double b4 = backscatter(multi.results[2]), b99 = backscatter(multi.results[3]);
+    EXPECT_GT(b1, b2);
+    EXPECT_GT(b2, b4);
+    EXPECT_GT(b4, b_single);  // multiple fibers scatter more light back (supplement 1.2)
+    // r -> R: one fiber filling the thread is the single circle.
+    EXPECT_NEAR(b99, b_single, 0.01);
+    double l1 = 0, total = 0;
+    for (std::size_t k = 0; k < 72; ++k) {
+        l1 += std::abs(multi.results[3].intensity[k] - single_run.results[0].intensity[k]);
+        total += single_run.results[0].intensity[k];
+    }
+    EXPECT_LT(l1 / total, 0.1);
+}
+
+TEST(Sim2d, SameSeedSameResultAtAnyThreadCount) {
+    Sim2dParams p = random({0.7}, 3, 70000);
+    p.sigma_a = {0, 0.1};
+    p.theta_i_deg = {0, 30};
+    set_thread_count(1);
+    Sim2dRun one = simulate(p);
+    set_thread_count(2);
+    Sim2dRun two = simulate(p);
+    set_thread_count(0);
+    ASSERT_EQ(one.results.size(), two.results.size());
+    for (std::size_t i = 0; i < one.results.size(); ++i) {
+        EXPECT_EQ(one.results[i].intensity, two.results[i].intensity);  // bitwise
+        EXPECT_EQ(one.results[i].absorbed, two.results[i].absorbed);
+    }
+    p.seed += 1;
+    EXPECT_NE(simulate(p).results[0].intensity, one.results[0].intensity);
+}
+
+TEST(Sim2d, UnscatteredRaysCanBeIncluded) {
+    Sim2dParams p = random({1.0}, 2, 20000);
+    Sim2dRun without = simulate(p);
+    p.include_unscattered = true;
+    Sim2dRun with = simulate(p);
+    const std::size_t forward = 36;  // the bin holding phi = 0
+    EXPECT_NEAR(with.results[0].intensity[forward] - without.results[0].intensity[forward],
+                with.results[0].unscattered / (2 * k_pi / 72), 1e-9);
+}
+
+TEST(Sim2d, AStopRequestReturnsWhatFinished) {
+    std::atomic<bool> stop{true};
+    Sim2dRun run = simulate(random({1.0}, 2, 1000), &stop);
+    EXPECT_FALSE(run.complete);
+    EXPECT_TRUE(run.results.empty());
+}
+
+TEST(Sim2d, RejectsBadParameters) {
+    auto rejects = [](Sim2dParams p) { EXPECT_THROW(simulate(p), Error); };
+    Sim2dParams p = random({10.0}, 1, 10);  // r = R
+    rejects(p);
+    p = random({1.0}, 1, 0);  // no rays
+    rejects(p);
+    p = random({1.0}, 1, 10);
+    p.sigma_a = {-1};
+    rejects(p);
+    p = random({1.0}, 1, 10);
+    p.theta_i_deg = {90};
+    rejects(p);
+    p = random({1.0}, 1, 10);
+    p.bins = 1;
+    rejects(p);
+    p = random({1.0}, 0, 10);
+    rejects(p);
+}
+
+}  // namespace loom::sim2d
