@@ -3,6 +3,7 @@
 // real run; here only the trace is timed (bench/BENCHMARKS.md has the whole-run numbers).
 
 #include <benchmark/benchmark.h>
+
 #include <loom/sim2d/circle_grid.h>
 #include <loom/sim2d/tracer.h>
 
@@ -13,8 +14,9 @@ using namespace loom;
 void BM_Sim2dTrace(benchmark::State& state) {
     const double r = double(state.range(0)) / 10;
     Rng pack_rng(7, 0);
-    sim2d::CrossSection cs = r >= 10 ? sim2d::single_circle(10)
-                                     : sim2d::random_packing({10, r, 0.05, 20000}, pack_rng);
+    sim2d::CrossSection cs = r >= 10
+                                 ? sim2d::single_circle(10)
+                                 : sim2d::random_packing({10, r, 0.05, 20000}, pack_rng);
     sim2d::CircleGrid grid(cs);
     sim2d::Optics optics(1.55, 0);
     Rng rng(1, 0);
@@ -31,6 +33,12 @@ void BM_Sim2dTrace(benchmark::State& state) {
     state.counters["grid"] = grid.resolution();
     state.counters["block_fill"] = grid.block_fill();
 }
-BENCHMARK(BM_Sim2dTrace)->Name("sim2d/trace/r")->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Arg(100);
+BENCHMARK(BM_Sim2dTrace)
+    ->Name("sim2d/trace/r")
+    ->Arg(5)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(40)
+    ->Arg(100);
 
 }  // namespace

@@ -8,7 +8,8 @@
 # supplement) with scripts/plot/sim2d.py. --quick divides the packing configurations by 50
 # and the rays by 10, for a fast preview.
 #
-# Environment: BUILD_DIR (default build), PYTHON (default /usr/bin/python3, which has
+# Environment: SIM2D_CONFIGS (packings per fiber radius, default 500 as in the paper),
+# BUILD_DIR (default build), PYTHON (default /usr/bin/python3, which has
 # Debian's python3-matplotlib and python3-numpy).
 set -euo pipefail
 
@@ -20,7 +21,7 @@ loom="$build_dir/loom"
 python="${PYTHON:-/usr/bin/python3}"
 
 sim2d() {
-    local configs=500 rays=1000000
+    local configs=${SIM2D_CONFIGS:-500} rays=1000000
     if [[ "${1:-}" == "--quick" ]]; then
         configs=$((configs / 50))
         rays=$((rays / 10))

@@ -36,6 +36,10 @@ loom_test_suite(sim2d_tests LABEL fast
             sim2d/simulation_test.cpp
     LIBS loom_sim2d)
 
+loom_test_suite(sim2d_slow_tests LABEL slow
+    SOURCES sim2d/sim2d_slow_test.cpp
+    LIBS loom_sim2d)
+
 loom_test_suite(io_tests LABEL fast
     SOURCES io/circles_file_test.cpp io/sim2d_json_test.cpp
     LIBS loom_io)

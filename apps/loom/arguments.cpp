@@ -1,9 +1,10 @@
 #include "arguments.h"
 
-#include <loom/core/error.h>
+#include <sstream>
 
 #include <fmt/format.h>
-#include <sstream>
+
+#include <loom/core/error.h>
 
 namespace loom::app {
 
@@ -22,7 +23,8 @@ std::vector<double> parse_list(const std::string& text, const std::string& flag)
                 fmt::format("'{}' is not a number", item), flag);
         values.push_back(v);
     }
-    require(!values.empty() && text.back() != ',', fmt::format("'{}' is not a list of numbers", text), flag);
+    require(!values.empty() && text.back() != ',',
+            fmt::format("'{}' is not a list of numbers", text), flag);
     return values;
 }
 
@@ -33,6 +35,8 @@ RGB parse_rgb(const std::string& text, const std::string& flag) {
     return v.size() == 1 ? RGB(Float(v[0])) : RGB(Float(v[0]), Float(v[1]), Float(v[2]));
 }
 
-double shortest(Float x) { return std::stod(fmt::format("{}", x)); }
+double shortest(Float x) {
+    return std::stod(fmt::format("{}", x));
+}
 
 }  // namespace loom::app

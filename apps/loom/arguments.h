@@ -1,9 +1,9 @@
 #pragma once
 
-#include <loom/math/spectrum.h>
-
 #include <string>
 #include <vector>
+
+#include <loom/math/spectrum.h>
 
 namespace loom::app {
 

@@ -1,19 +1,20 @@
 // loom sim2d: light through the cross-section of a thread (supplement sec. 1.2).
 
-#include <spdlog/spdlog.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
+
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
 #include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
 #include <loom/core/timer.h>
 #include <loom/io/circles_file.h>
 #include <loom/io/sim2d_json.h>
-#include <memory>
 
 #include "arguments.h"
 #include "commands.h"
@@ -44,8 +45,9 @@ sim2d::Sim2dParams make_params(Sim2dArgs& a) {
         p.fiber_radii = parse_list(a.fiber_radius, "--fiber-radius");
     } else {
         p.fibers = sim2d::FiberSource::Given;
-        p.given = io::read_circles_file(
-            a.fibers, a.thread_radius_given ? std::optional(a.thread_radius) : std::nullopt);
+        p.given = io::read_circles_file(a.fibers, a.thread_radius_given
+                                                      ? std::optional(a.thread_radius)
+                                                      : std::nullopt);
     }
     return p;
 }
@@ -56,7 +58,8 @@ void plot(const std::string& json_path, const std::string& png,
           const sim2d::Sim2dParams& params) {
     const bool single = params.fibers == sim2d::FiberSource::Single;
     const std::string script = std::string(LOOM_SOURCE_DIR) + "/scripts/plot/sim2d.py";
-    const char* python = ::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+    const char* python =
+        ::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
     std::string kind = single ? fmt::format("fig3 --theta-i {} --sigma-a {}",
                                             params.theta_i_deg[0], params.sigma_a[0])
                               : "curves";
@@ -72,7 +75,8 @@ void run(Sim2dArgs& a) {
     sim2d::Sim2dParams params = make_params(a);
     params.validate();
     if (params.fibers != sim2d::FiberSource::Random && params.configs != 500)
-        spdlog::warn("--configs applies to random packings only; the cross-section is fixed");
+        spdlog::warn(
+            "--configs applies to random packings only; the cross-section is fixed");
 
     InterruptGuard interrupt;
     Timer timer;
@@ -80,12 +84,13 @@ void run(Sim2dArgs& a) {
     std::string text = io::sim2d_to_json(params, a.fibers, run).dump() + "\n";
 
     for (const sim2d::Sim2dResult& r : run.results)
-        spdlog::info("r = {}, theta_i = {} deg, sigma_a = {}: scattered {:.4f}, "
-                     "unscattered {:.4f}, absorbed {:.4f}, lost {:.2e} ({} rays)",
-                     r.fiber_radius ? fmt::format("{}", *r.fiber_radius) : "single",
-                     r.theta_i_deg, r.sigma_a,
-                     1 - r.absorbed - r.lost - (params.include_unscattered ? 0 : r.unscattered),
-                     r.unscattered, r.absorbed, r.lost, r.rays);
+        spdlog::info(
+            "r = {}, theta_i = {} deg, sigma_a = {}: scattered {:.4f}, "
+            "unscattered {:.4f}, absorbed {:.4f}, lost {:.2e} ({} rays)",
+            r.fiber_radius ? fmt::format("{}", *r.fiber_radius) : "single", r.theta_i_deg,
+            r.sigma_a,
+            1 - r.absorbed - r.lost - (params.include_unscattered ? 0 : r.unscattered),
+            r.unscattered, r.absorbed, r.lost, r.rays);
     spdlog::info("{} results in {:.1f} s", run.results.size(), timer.seconds());
 
     std::string json_path = a.out;
@@ -94,16 +99,15 @@ void run(Sim2dArgs& a) {
     } else if (a.plot.empty()) {
         std::fputs(text.c_str(), stdout);
     } else {
-        json_path = (std::filesystem::temp_directory_path() /
-                     fmt::format("loom-sim2d-{}.json", ::getpid()))
+        json_path = (std::filesystem::temp_directory_path()
+                     / fmt::format("loom-sim2d-{}.json", ::getpid()))
                         .string();
         write_file_atomic(json_path, text);
     }
     if (!run.complete)
-        spdlog::warn("interrupted: wrote the {} results that finished{}", run.results.size(),
-                     a.out.empty() ? "" : " to " + a.out);
-    if (!a.plot.empty() && !run.results.empty())
-        plot(json_path, a.plot, params);
+        spdlog::warn("interrupted: wrote the {} results that finished{}",
+                     run.results.size(), a.out.empty() ? "" : " to " + a.out);
+    if (!a.plot.empty() && !run.results.empty()) plot(json_path, a.plot, params);
     if (a.out.empty() && !a.plot.empty()) std::filesystem::remove(json_path);
 }
 
@@ -135,7 +139,8 @@ void add_sim2d_command(CLI::App& app) {
     cmd->add_option("--sigma-a", a->sigma_a,
                     "Absorption coefficients per unit length, comma list (one trace)")
         ->capture_default_str();
-    cmd->add_option("--theta-i", a->theta_i, "Longitudinal incidence angles, degrees, list")
+    cmd->add_option("--theta-i", a->theta_i,
+                    "Longitudinal incidence angles, degrees, list")
         ->capture_default_str();
     cmd->add_option("--bins", p.bins, "Azimuthal bins over [-180, 180) degrees")
         ->capture_default_str();
@@ -145,7 +150,8 @@ void add_sim2d_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_flag("--include-unscattered", p.include_unscattered,
                   "Put rays that miss every fiber into the forward bin");
-    cmd->add_option("--out", a->out, "Write the loom.sim2d/1 JSON here (default: stdout)");
+    cmd->add_option("--out", a->out,
+                    "Write the loom.sim2d/1 JSON here (default: stdout)");
     cmd->add_option("--plot", a->plot, "Also draw the distributions into this PNG");
     cmd->callback([a] { run(*a); });
 }

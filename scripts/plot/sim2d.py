@@ -353,6 +353,19 @@ def legend_entries(styles) -> tuple[list, list[str]]:
     return [Line2D([], [], **style) for _, _, style in styles], [label for label, _, _ in styles]
 
 
+def label_panel_grid(axes, n_panels: int, ncols: int) -> None:
+    """Axis labels on the left column and the lowest panel of each column; hides the
+    unused panels of the grid."""
+    for i, ax in enumerate(axes.flat[:n_panels]):
+        if i % ncols == 0:
+            ax.set_ylabel(Y_LABEL)
+        if i + ncols >= n_panels:  # nothing below it: label its x axis
+            ax.set_xlabel(X_LABEL)
+            ax.xaxis.set_tick_params(labelbottom=True)
+    for ax in axes.flat[n_panels:]:
+        ax.set_visible(False)
+
+
 def plot_fig3(ds: Dataset, args):
     """Single-circle distribution and its lobes, log panel and linear panel."""
     sigma_a = pick_sigma_a(ds, args, single_only=True)
@@ -412,13 +425,7 @@ def plot_fig5(ds: Dataset, args):
     for i, (ax, sigma_a) in enumerate(zip(axes.flat, sigmas)):
         draw_comparison(ax, ds, styles, sigma_a, args.theta_i, args.log)
         ax.set_title(f"{SIGMA_A} = {sigma_a:g}", fontsize=11)
-        if i % ncols == 0:
-            ax.set_ylabel(Y_LABEL)
-        if i + ncols >= len(sigmas):  # nothing below it: label its x axis
-            ax.set_xlabel(X_LABEL)
-            ax.xaxis.set_tick_params(labelbottom=True)
-    for ax in axes.flat[len(sigmas):]:
-        ax.set_visible(False)
+    label_panel_grid(axes, len(sigmas), ncols)
     fig.legend(*legend_entries(styles), loc="lower center", ncol=len(styles), frameon=False,
                title="fiber radius")
     suptitle(fig, ds, "Azimuthal scattering function: single fiber vs multiple fibers "
@@ -595,13 +602,7 @@ def plot_curves(ds: Dataset, args):
         style_phi_axis(ax, args.log, peak)
         if len(sigmas) > 1:
             ax.set_title(f"{SIGMA_A} = {sigma_a:g}", fontsize=11)
-        if i % ncols == 0:
-            ax.set_ylabel(Y_LABEL)
-        if i + ncols >= len(sigmas):  # nothing below it: label its x axis
-            ax.set_xlabel(X_LABEL)
-            ax.xaxis.set_tick_params(labelbottom=True)
-    for ax in axes.flat[len(sigmas):]:
-        ax.set_visible(False)
+    label_panel_grid(axes, len(sigmas), ncols)
     fig.legend([Line2D([], [], **style) for _, _, _, style in styles],
                [label for label, _, _, _ in styles], loc="lower center", ncol=ncol,
                frameon=False)

@@ -1,16 +1,17 @@
-#include <gtest/gtest.h>
-#include <loom/core/error.h>
-#include <loom/io/circles_file.h>
-
 #include <filesystem>
 #include <fstream>
+
+#include <gtest/gtest.h>
+
+#include <loom/core/error.h>
+#include <loom/io/circles_file.h>
 
 namespace loom::io {
 
 namespace {
 std::filesystem::path write(const std::string& name, const std::string& text) {
-    auto p = std::filesystem::temp_directory_path() /
-             ("loom_circles_" + std::to_string(::getpid()) + "_" + name);
+    auto p = std::filesystem::temp_directory_path()
+             / ("loom_circles_" + std::to_string(::getpid()) + "_" + name);
     std::ofstream(p) << text;
     return p;
 }
@@ -36,7 +37,8 @@ TEST(CirclesFile, ReadsCirclesCommentsAndBlankLines) {
 
 TEST(CirclesFile, ErrorsNameTheFileAndLine) {
     auto bad = write("bad.txt", "0 0 1\n1 2\n");
-    EXPECT_NE(error_of(bad).find(bad.string() + ":2"), std::string::npos) << error_of(bad);
+    EXPECT_NE(error_of(bad).find(bad.string() + ":2"), std::string::npos)
+        << error_of(bad);
     auto extra = write("extra.txt", "0 0 1 7\n");
     EXPECT_NE(error_of(extra).find(":1"), std::string::npos);
     auto negative = write("neg.txt", "0 0 -1\n");
@@ -48,7 +50,8 @@ TEST(CirclesFile, ErrorsNameTheFileAndLine) {
     auto empty = write("empty.txt", "# nothing\n");
     EXPECT_NE(error_of(empty).find("no circles"), std::string::npos);
     EXPECT_NE(error_of("/no/such/file.txt").find("cannot open"), std::string::npos);
-    for (auto& p : {bad, extra, negative, overlap, outside, empty}) std::filesystem::remove(p);
+    for (auto& p : {bad, extra, negative, overlap, outside, empty})
+        std::filesystem::remove(p);
 }
 
 }  // namespace loom::io

@@ -1,7 +1,8 @@
-#include <gtest/gtest.h>
-#include <loom/io/sim2d_json.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <loom/io/sim2d_json.h>
 
 namespace loom::io {
 
@@ -28,11 +29,12 @@ TEST(Sim2dJson, HoldsTheSchemaParamsAndEveryResult) {
     EXPECT_EQ(r["theta_i_deg"], 20.0);
     EXPECT_EQ(r["sigma_a"], 0.1);
     ASSERT_EQ(r["intensity"].size(), 36u);
-    for (const char* lobe : {"R", "TT", "TRT", "higher"}) EXPECT_EQ(r["lobes"][lobe].size(), 36u);
+    for (const char* lobe : {"R", "TT", "TRT", "higher"})
+        EXPECT_EQ(r["lobes"][lobe].size(), 36u);
     double energy = 0;
     for (double v : r["intensity"]) energy += v * 2 * 3.14159265358979 / 36;
-    EXPECT_NEAR(energy + r["absorbed"].get<double>() + r["lost"].get<double>() +
-                    r["unscattered"].get<double>(),
+    EXPECT_NEAR(energy + r["absorbed"].get<double>() + r["lost"].get<double>()
+                    + r["unscattered"].get<double>(),
                 1, 1e-9);
 }
 

@@ -1,14 +1,15 @@
-#include <gtest/gtest.h>
-#include <loom/sim2d/circle_grid.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <loom/sim2d/circle_grid.h>
 
 namespace loom::sim2d {
 
 namespace {
 /// Nearest entry by brute force in double: the reference for the grid.
-CircleGrid::Hit brute_force(const CrossSection& s, double ox, double oy, double dx, double dy,
-                            int exclude) {
+CircleGrid::Hit brute_force(const CrossSection& s, double ox, double oy, double dx,
+                            double dy, int exclude) {
     CircleGrid::Hit best;
     double best_t = INFINITY;
     for (std::size_t i = 0; i < s.fibers.size(); ++i) {
@@ -34,7 +35,8 @@ TEST(CircleGrid, NearestHitMatchesBruteForce) {
             int hits = 0;
             for (int i = 0; i < 3000; ++i) {
                 // Rays from random points outside all fibers, in random directions.
-                double ox = 24 * rng.uniform_double() - 12, oy = 24 * rng.uniform_double() - 12;
+                double ox = 24 * rng.uniform_double() - 12,
+                       oy = 24 * rng.uniform_double() - 12;
                 bool inside = false;
                 for (const Circle& c : s.fibers)
                     inside |= std::hypot(c.x - ox, c.y - oy) < c.r + 1e-3;
@@ -43,7 +45,8 @@ TEST(CircleGrid, NearestHitMatchesBruteForce) {
                 double dx = std::cos(a), dy = std::sin(a);
                 int exclude = int(rng.uniform_below(std::uint32_t(s.fibers.size())));
                 auto expected = brute_force(s, ox, oy, dx, dy, exclude);
-                auto got = grid.intersect(float(ox), float(oy), float(dx), float(dy), exclude);
+                auto got =
+                    grid.intersect(float(ox), float(oy), float(dx), float(dy), exclude);
                 ASSERT_EQ(got.fiber, expected.fiber)
                     << "r " << r << " cells/fiber " << per_cell << " ray " << i;
                 if (got.fiber >= 0) {

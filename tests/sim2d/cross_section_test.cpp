@@ -1,8 +1,9 @@
+#include <cmath>
+
 #include <gtest/gtest.h>
+
 #include <loom/core/error.h>
 #include <loom/sim2d/cross_section.h>
-
-#include <cmath>
 
 namespace loom::sim2d {
 
@@ -39,9 +40,11 @@ TEST(CrossSection, RandomPackingRespectsGapAndBoundary) {
 TEST(CrossSection, PackingIsAFunctionOfTheSeed) {
     Rng a(5, 3), b(5, 3), c(6, 3);
     PackingParams p{10, 1, 0.05, 5000};
-    CrossSection sa = random_packing(p, a), sb = random_packing(p, b), sc = random_packing(p, c);
+    CrossSection sa = random_packing(p, a), sb = random_packing(p, b),
+                 sc = random_packing(p, c);
     ASSERT_EQ(sa.fibers.size(), sb.fibers.size());
-    for (std::size_t i = 0; i < sa.fibers.size(); ++i) EXPECT_EQ(sa.fibers[i].x, sb.fibers[i].x);
+    for (std::size_t i = 0; i < sa.fibers.size(); ++i)
+        EXPECT_EQ(sa.fibers[i].x, sb.fibers[i].x);
     EXPECT_NE(sa.fibers[0].x, sc.fibers[0].x);
 }
 
@@ -67,7 +70,8 @@ TEST(CrossSection, ValidateFindsOverlapsAndStrays) {
         validate(overlap, "f.txt");
         FAIL();
     } catch (const Error& e) {
-        EXPECT_NE(e.message().find("fibers 1 and 2 overlap"), std::string::npos) << e.what();
+        EXPECT_NE(e.message().find("fibers 1 and 2 overlap"), std::string::npos)
+            << e.what();
         EXPECT_EQ(e.where(), "f.txt");
     }
     CrossSection stray{10, {{9.5, 0, 1}}};

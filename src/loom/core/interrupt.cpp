@@ -1,6 +1,6 @@
-#include <loom/core/interrupt.h>
-
 #include <csignal>
+
+#include <loom/core/interrupt.h>
 
 namespace loom {
 
@@ -22,8 +22,12 @@ InterruptGuard::InterruptGuard() {
     sigaction(SIGINT, &action, &g_previous);
 }
 
-InterruptGuard::~InterruptGuard() { sigaction(SIGINT, &g_previous, nullptr); }
+InterruptGuard::~InterruptGuard() {
+    sigaction(SIGINT, &g_previous, nullptr);
+}
 
-const std::atomic<bool>& InterruptGuard::flag() const { return g_interrupted; }
+const std::atomic<bool>& InterruptGuard::flag() const {
+    return g_interrupted;
+}
 
 }  // namespace loom

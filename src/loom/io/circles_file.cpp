@@ -1,10 +1,11 @@
-#include <loom/core/error.h>
-#include <loom/io/circles_file.h>
-
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <sstream>
+
+#include <fmt/format.h>
+
+#include <loom/core/error.h>
+#include <loom/io/circles_file.h>
 
 namespace loom::io {
 

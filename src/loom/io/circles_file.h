@@ -1,9 +1,9 @@
 #pragma once
 
-#include <loom/sim2d/cross_section.h>
-
 #include <filesystem>
 #include <optional>
+
+#include <loom/sim2d/cross_section.h>
 
 namespace loom::io {
 

@@ -27,7 +27,8 @@ nlohmann::ordered_json sim2d_to_json(const sim2d::Sim2dParams& p,
     ordered_json results = ordered_json::array();
     for (const sim2d::Sim2dResult& r : run.results) {
         ordered_json j = {
-            {"fiber_radius", r.fiber_radius ? ordered_json(*r.fiber_radius) : ordered_json()},
+            {"fiber_radius",
+             r.fiber_radius ? ordered_json(*r.fiber_radius) : ordered_json()},
             {"theta_i_deg", r.theta_i_deg},
             {"sigma_a", r.sigma_a},
             {"intensity", r.intensity},

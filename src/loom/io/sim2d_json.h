@@ -1,9 +1,10 @@
 #pragma once
 
-#include <loom/sim2d/simulation.h>
+#include <string>
 
 #include <nlohmann/json.hpp>
-#include <string>
+
+#include <loom/sim2d/simulation.h>
 
 namespace loom::io {
 

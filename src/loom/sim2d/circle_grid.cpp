@@ -1,24 +1,28 @@
-#include <loom/sim2d/circle_grid.h>
-
 #include <algorithm>
 #include <cmath>
+
+#include <loom/sim2d/circle_grid.h>
 
 namespace loom::sim2d {
 
 CircleGrid::CircleGrid(const CrossSection& section, double fibers_per_cell) {
     const double R = section.boundary_radius;
     const std::size_t n_fibers = section.fibers.size();
-    m_n = std::clamp(int(std::lround(std::sqrt(double(n_fibers) / fibers_per_cell))), 1, 256);
+    m_n = std::clamp(int(std::lround(std::sqrt(double(n_fibers) / fibers_per_cell))), 1,
+                     256);
     m_min = float(-R);
     m_cell = float(2 * R / m_n);
     m_inv_cell = 1 / m_cell;
 
     m_fibers.reserve(n_fibers);
-    for (const Circle& c : section.fibers) m_fibers.push_back({float(c.x), float(c.y), float(c.r)});
+    for (const Circle& c : section.fibers)
+        m_fibers.push_back({float(c.x), float(c.y), float(c.r)});
 
     // Bin each fiber into every cell its bounding box overlaps.
     std::vector<std::vector<int>> cells(std::size_t(m_n) * std::size_t(m_n));
-    auto cell_of = [&](double v) { return std::clamp(int((v + R) / m_cell), 0, m_n - 1); };
+    auto cell_of = [&](double v) {
+        return std::clamp(int((v + R) / m_cell), 0, m_n - 1);
+    };
     for (std::size_t i = 0; i < n_fibers; ++i) {
         const Circle& c = section.fibers[i];
         for (int y = cell_of(c.y - c.r); y <= cell_of(c.y + c.r); ++y)
@@ -37,7 +41,8 @@ CircleGrid::CircleGrid(const CrossSection& section, double fibers_per_cell) {
                 std::size_t slot = k + std::size_t(j);
                 if (slot < cells[c].size()) {
                     const Fiber& f = m_fibers[std::size_t(cells[c][slot])];
-                    b.cx[j] = f.x, b.cy[j] = f.y, b.r2[j] = f.r * f.r, b.id[j] = cells[c][slot];
+                    b.cx[j] = f.x, b.cy[j] = f.y, b.r2[j] = f.r * f.r,
+                    b.id[j] = cells[c][slot];
                 } else {
                     b.cx[j] = b.cy[j] = 0, b.r2[j] = -1, b.id[j] = -1;
                 }

@@ -1,13 +1,13 @@
 #pragma once
 
-#include <loom/sim2d/cross_section.h>
-
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <type_traits>
 #include <vector>
+
+#include <loom/sim2d/cross_section.h>
 #ifdef __SSE2__
 #include <immintrin.h>
 #endif
@@ -18,7 +18,9 @@ namespace simd {
 // Four-lane vectors (GCC vector extensions: arithmetic, comparisons and ?: per lane).
 using f32x4 = float __attribute__((vector_size(16)));
 using i32x4 = std::int32_t __attribute__((vector_size(16)));
-inline f32x4 splat(float x) { return f32x4{x, x, x, x}; }
+inline f32x4 splat(float x) {
+    return f32x4{x, x, x, x};
+}
 template <typename T>
 inline auto load(const T* p) {
     using V = std::conditional_t<std::is_same_v<T, float>, f32x4, i32x4>;
@@ -54,8 +56,8 @@ public:
     };
 
     /// \brief The nearest entry into a fiber along the ray o + t d, t > 0, skipping fiber
-    /// \p exclude (the one the ray just left or reflected off, which a convex fiber cannot
-    /// be hit by again). The origin must be outside every other fiber.
+    /// \p exclude (the one the ray just left or reflected off, which a convex fiber
+    /// cannot be hit by again). The origin must be outside every other fiber.
     Hit intersect(float ox, float oy, float dx, float dy, int exclude) const;
 
     /// The fibers in float: centre and radius, indexed like CrossSection::fibers.
@@ -80,7 +82,8 @@ private:
 
     std::vector<Fiber> m_fibers;
     std::vector<Block> m_blocks;
-    std::vector<std::uint32_t> m_cell_begin;  ///< blocks of cell c: [begin[c], begin[c+1])
+    std::vector<std::uint32_t>
+        m_cell_begin;  ///< blocks of cell c: [begin[c], begin[c+1])
     float m_min = 0, m_cell = 1, m_inv_cell = 1;
     int m_n = 1;
 };
@@ -88,9 +91,8 @@ private:
 inline void CircleGrid::test_cell(int cell, float ox, float oy, float dx, float dy,
                                   int exclude, Hit& best) const {
     // Entry distance t = q.d - sqrt((q.d)^2 - c), c = |q|^2 - r^2, q = centre - origin,
-    // in the cancellation-free form t = c / (q.d + sqrt(...)); a circle ahead (q.d > 0)
-    // with the origin outside (c >= 0). Four slots per instruction; each lane keeps its
-    // own nearest hit, reduced at the end.
+    // for a circle ahead (q.d > 0) with the origin outside (c >= 0). Four slots per
+    // instruction; each lane keeps its own nearest hit, reduced at the end.
     using namespace simd;
     using V = f32x4;
     const V vox = splat(ox), voy = splat(oy), vdx = splat(dx), vdy = splat(dy);
@@ -104,9 +106,10 @@ inline void CircleGrid::test_cell(int cell, float ox, float oy, float dx, float 
             V qd = qx * vdx + qy * vdy;
             V c = qx * qx + qy * qy - load(blk.r2 + h);
             V disc = qd * qd - c;
-            V root = c / (qd + vsqrt(disc > 0 ? disc : splat(0)));
+            V root = qd - vsqrt(disc > 0 ? disc : splat(0));
             i32x4 id = load(blk.id + h);
-            i32x4 ok = (disc >= 0) & (qd > 0) & (c >= 0) & (id != vexclude) & (root < lane_t);
+            i32x4 ok =
+                (disc >= 0) & (qd > 0) & (c >= 0) & (id != vexclude) & (root < lane_t);
             lane_t = ok ? root : lane_t;
             lane_id = ok ? id : lane_id;
         }
@@ -131,10 +134,13 @@ inline CircleGrid::Hit CircleGrid::intersect(float ox, float oy, float dx, float
     int ix = cell_of(ox), iy = cell_of(oy);
     const int step_x = dx > 0 ? 1 : -1, step_y = dy > 0 ? 1 : -1;
     const float inf = no_hit;
-    float t_next_x = dx != 0 ? (m_min + float(ix + (dx > 0)) * m_cell - ox) / dx : inf;
-    float t_next_y = dy != 0 ? (m_min + float(iy + (dy > 0)) * m_cell - oy) / dy : inf;
-    const float dt_x = dx != 0 ? m_cell / (dx > 0 ? dx : -dx) : inf;
-    const float dt_y = dy != 0 ? m_cell / (dy > 0 ? dy : -dy) : inf;
+    const float inv_dx = dx != 0 ? 1 / dx : inf, inv_dy = dy != 0 ? 1 / dy : inf;
+    float t_next_x =
+        dx != 0 ? (m_min + float(ix + (dx > 0)) * m_cell - ox) * inv_dx : inf;
+    float t_next_y =
+        dy != 0 ? (m_min + float(iy + (dy > 0)) * m_cell - oy) * inv_dy : inf;
+    const float dt_x = m_cell * (inv_dx > 0 ? inv_dx : -inv_dx);
+    const float dt_y = m_cell * (inv_dy > 0 ? inv_dy : -inv_dy);
     for (;;) {
         test_cell(iy * m_n + ix, ox, oy, dx, dy, exclude, best);
         float t_exit = t_next_x < t_next_y ? t_next_x : t_next_y;

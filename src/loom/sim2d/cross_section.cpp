@@ -1,10 +1,11 @@
-#include <loom/core/error.h>
-#include <loom/sim2d/cross_section.h>
-
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
+
+#include <fmt/format.h>
+
+#include <loom/core/error.h>
+#include <loom/sim2d/cross_section.h>
 
 namespace loom::sim2d {
 
@@ -23,7 +24,8 @@ CrossSection single_circle(double radius) {
 namespace {
 
 /// Uniform grid of cells of side >= 2r + d over [-R, R]^2 for the packing's overlap
-/// test: a candidate can only conflict with fibers in its own and the 8 neighbouring cells.
+/// test: a candidate can only conflict with fibers in its own and the 8 neighbouring
+/// cells.
 class PackingGrid {
 public:
     PackingGrid(double extent, double cell) : m_extent(extent) {
@@ -31,7 +33,9 @@ public:
         m_cell = 2 * extent / m_n;
         m_cells.resize(std::size_t(m_n) * std::size_t(m_n));
     }
-    int index(double v) const { return std::clamp(int((v + m_extent) / m_cell), 0, m_n - 1); }
+    int index(double v) const {
+        return std::clamp(int((v + m_extent) / m_cell), 0, m_n - 1);
+    }
 
     template <typename F>
     bool any_neighbour(double x, double y, const F& conflicts) const {
@@ -58,10 +62,10 @@ CrossSection random_packing(const PackingParams& p, Rng& rng) {
     const std::string where = "random packing";
     require(std::isfinite(p.thread_radius) && p.thread_radius > 0,
             fmt::format("thread radius {} must be positive", p.thread_radius), where);
-    require(std::isfinite(p.fiber_radius) && p.fiber_radius > 0 &&
-                p.fiber_radius <= p.thread_radius,
-            fmt::format("fiber radius {} must be in (0, thread radius {}]", p.fiber_radius,
-                        p.thread_radius),
+    require(std::isfinite(p.fiber_radius) && p.fiber_radius > 0
+                && p.fiber_radius <= p.thread_radius,
+            fmt::format("fiber radius {} must be in (0, thread radius {}]",
+                        p.fiber_radius, p.thread_radius),
             where);
     require(std::isfinite(p.gap) && p.gap >= 0 && p.gap < p.thread_radius,
             fmt::format("gap {} must be in [0, thread radius)", p.gap), where);
@@ -93,15 +97,19 @@ void validate(const CrossSection& s, const std::string& where) {
             fmt::format("boundary radius {} must be positive", s.boundary_radius), where);
     require(!s.fibers.empty(), "the cross-section has no fibers", where);
     require(s.fibers.size() <= 1'000'000,
-            fmt::format("{} fibers is more than the 1e6 supported", s.fibers.size()), where);
+            fmt::format("{} fibers is more than the 1e6 supported", s.fibers.size()),
+            where);
     const double R = s.boundary_radius;
     for (std::size_t i = 0; i < s.fibers.size(); ++i) {
         const Circle& c = s.fibers[i];
-        auto fiber = [&] { return fmt::format("fiber {} ({} {} {})", i + 1, c.x, c.y, c.r); };
+        auto fiber = [&] {
+            return fmt::format("fiber {} ({} {} {})", i + 1, c.x, c.y, c.r);
+        };
         require(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.r) && c.r > 0,
                 fiber() + ": needs finite x, y and a positive radius", where);
         require(std::hypot(c.x, c.y) + c.r <= R * (1 + 1e-9),
-                fmt::format("{} is not inside the boundary of radius {}", fiber(), R), where);
+                fmt::format("{} is not inside the boundary of radius {}", fiber(), R),
+                where);
     }
     // Overlaps, by sweeping circles sorted by their left edge.
     std::vector<std::size_t> order(s.fibers.size());
@@ -115,10 +123,11 @@ void validate(const CrossSection& s, const std::string& where) {
             const Circle& cb = s.fibers[order[b]];
             if (cb.x - cb.r > ca.x + ca.r) break;
             double d = std::hypot(ca.x - cb.x, ca.y - cb.y);
-            require(d >= ca.r + cb.r,
-                    fmt::format("fibers {} and {} overlap", std::min(order[a], order[b]) + 1,
-                                std::max(order[a], order[b]) + 1),
-                    where);
+            require(
+                d >= ca.r + cb.r,
+                fmt::format("fibers {} and {} overlap", std::min(order[a], order[b]) + 1,
+                            std::max(order[a], order[b]) + 1),
+                where);
         }
     }
 }

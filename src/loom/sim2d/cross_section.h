@@ -1,8 +1,8 @@
 #pragma once
 
-#include <loom/core/rng.h>
-
 #include <vector>
+
+#include <loom/core/rng.h>
 
 namespace loom::sim2d {
 

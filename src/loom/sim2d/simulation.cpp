@@ -1,15 +1,16 @@
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include <fmt/format.h>
+#include <oneapi/tbb/enumerable_thread_specific.h>
+
 #include <loom/core/error.h>
 #include <loom/core/parallel.h>
 #include <loom/core/progress.h>
 #include <loom/sim2d/circle_grid.h>
 #include <loom/sim2d/simulation.h>
 #include <loom/sim2d/tracer.h>
-#include <oneapi/tbb/enumerable_thread_specific.h>
-
-#include <cmath>
-#include <fmt/format.h>
-#include <memory>
-#include <numbers>
 
 namespace loom::sim2d {
 
@@ -41,11 +42,13 @@ struct Tally {
     }
 };
 
-std::uint64_t to_fixed(float w) { return std::uint64_t(double(w) * k_fixed_scale + 0.5); }
+std::uint64_t to_fixed(float w) {
+    return std::uint64_t(double(w) * k_fixed_scale + 0.5);
+}
 
 int bin_of(float dx, float dy, int bins) {
-    double u = (std::atan2(double(dy), double(dx)) + std::numbers::pi) /
-               (2 * std::numbers::pi);
+    double u =
+        (std::atan2(double(dy), double(dx)) + std::numbers::pi) / (2 * std::numbers::pi);
     return std::min(bins - 1, std::max(0, int(u * bins)));
 }
 
@@ -70,9 +73,8 @@ Sections build_sections(const Sim2dParams& p, std::size_t radius_index) {
             // Packing streams are keyed by (radius, config), apart from the ray streams.
             Rng rng(Rng::splitmix64(p.seed) ^ 0x5041434b494e47u,
                     (std::uint64_t(radius_index) << 32) | c);
-            cs = random_packing({p.thread_radius, p.fiber_radii[radius_index], p.gap,
-                                 p.attempts},
-                                rng);
+            cs = random_packing(
+                {p.thread_radius, p.fiber_radii[radius_index], p.gap, p.attempts}, rng);
         }
         s.grids[c] = std::make_unique<CircleGrid>(cs);
         s.sections[c] = std::move(cs);
@@ -89,7 +91,8 @@ void Sim2dParams::validate() const {
         require(positive_finite(thread_radius),
                 fmt::format("thread radius {} must be positive", thread_radius), where);
     if (fibers == FiberSource::Random) {
-        require(!fiber_radii.empty(), "random fibers need at least one fiber radius", where);
+        require(!fiber_radii.empty(), "random fibers need at least one fiber radius",
+                where);
         for (double r : fiber_radii)
             require(positive_finite(r) && r < thread_radius,
                     fmt::format("fiber radius {} must be in (0, thread radius {})", r,
@@ -106,11 +109,13 @@ void Sim2dParams::validate() const {
     require(rays >= 1 && rays <= 10'000'000'000ll,
             fmt::format("rays {} must be in [1, 1e10]", rays), where);
     require(double(effective_configs()) * double(rays) <= 1e10,
-            fmt::format("configs x rays = {} exceeds 1e10", double(effective_configs()) * double(rays)),
+            fmt::format("configs x rays = {} exceeds 1e10",
+                        double(effective_configs()) * double(rays)),
             where);
     require(std::isfinite(eta) && eta > 1 && eta <= 4,
             fmt::format("eta {} must be in (1, 4]", eta), where);
-    require(!sigma_a.empty() && sigma_a.size() <= 64, "give 1 to 64 sigma_a values", where);
+    require(!sigma_a.empty() && sigma_a.size() <= 64, "give 1 to 64 sigma_a values",
+            where);
     for (double s : sigma_a)
         require(std::isfinite(s) && s >= 0 && s <= 1e6,
                 fmt::format("sigma_a {} must be in [0, 1e6]", s), where);
@@ -119,20 +124,23 @@ void Sim2dParams::validate() const {
     for (double t : theta_i_deg)
         require(std::isfinite(t) && std::abs(t) < 90,
                 fmt::format("theta_i {} degrees must be in (-90, 90)", t), where);
-    require(bins >= 2 && bins <= 1'000'000, fmt::format("bins {} must be in [2, 1e6]", bins),
-            where);
+    require(bins >= 2 && bins <= 1'000'000,
+            fmt::format("bins {} must be in [2, 1e6]", bins), where);
     require(max_interactions >= 1 && max_interactions <= 100'000'000,
-            fmt::format("max interactions {} must be in [1, 1e8]", max_interactions), where);
+            fmt::format("max interactions {} must be in [1, 1e8]", max_interactions),
+            where);
 }
 
 Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
     p.validate();
     const bool single = p.fibers == FiberSource::Single;
-    const std::size_t n_radii = p.fibers == FiberSource::Random ? p.fiber_radii.size() : 1;
+    const std::size_t n_radii =
+        p.fibers == FiberSource::Random ? p.fiber_radii.size() : 1;
     const std::size_t n_sigma = p.sigma_a.size();
     const int configs = p.effective_configs();
     const long long batches = (p.rays + k_rays_per_batch - 1) / k_rays_per_batch;
-    const std::uint64_t units_per_setting = std::uint64_t(configs) * std::uint64_t(batches);
+    const std::uint64_t units_per_setting =
+        std::uint64_t(configs) * std::uint64_t(batches);
     ProgressBar progress("sim2d", units_per_setting * n_radii * p.theta_i_deg.size());
     auto stopped = [&] { return stop && stop->load(std::memory_order_relaxed); };
 
@@ -164,7 +172,10 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
                 // Batch b takes rays k = b, b + batches, ...: every batch spans the whole
                 // diameter, stratified, so a partial run is still unbiased.
                 for (long long k = batch; k < p.rays; k += batches) {
-                    float y = -R + 2 * R * float((double(k) + rng.uniform_double()) / double(p.rays));
+                    float y = -R
+                              + 2 * R
+                                    * float((double(k) + rng.uniform_double())
+                                            / double(p.rays));
                     RayPath path = trace_ray(grid, optics, y, rng, p.max_interactions);
                     ++tally.rays;
                     if (path.fate == RayFate::Unscattered) {
@@ -174,8 +185,9 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
                     int bin = bin_of(path.dx, path.dy, p.bins);
                     int lobe = std::min(path.chords, k_lobes - 1);
                     for (std::size_t s = 0; s < n_sigma; ++s) {
-                        float w = absorption[s] > 0 ? std::exp(-absorption[s] * path.length)
-                                                    : 1.0f;
+                        float w = absorption[s] > 0
+                                      ? std::exp(-absorption[s] * path.length)
+                                      : 1.0f;
                         std::uint64_t q = to_fixed(w);
                         if (path.fate == RayFate::Lost) {
                             tally.lost[s] += q;
@@ -192,10 +204,12 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
             Tally total(n_sigma, p.bins, single);
             for (const Tally& t : tallies) total.add(t);
             if (total.rays == 0) break;
-            if (total.rays < std::uint64_t(configs) * std::uint64_t(p.rays)) run.complete = false;
+            if (total.rays < std::uint64_t(configs) * std::uint64_t(p.rays))
+                run.complete = false;
 
             const double n = double(total.rays);
-            const double per_bin = 1 / (k_fixed_scale * n * (2 * std::numbers::pi / p.bins));
+            const double per_bin =
+                1 / (k_fixed_scale * n * (2 * std::numbers::pi / p.bins));
             for (std::size_t s = 0; s < n_sigma; ++s) {
                 Sim2dResult r;
                 if (p.fibers == FiberSource::Random) r.fiber_radius = p.fiber_radii[ri];
@@ -214,7 +228,9 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
                         auto& lobe = (*r.lobes)[std::size_t(l)];
                         lobe.resize(std::size_t(p.bins));
                         for (int b = 0; b < p.bins; ++b)
-                            lobe[b] = double(total.lobe_hist[(s * k_lobes + l) * p.bins + b]) * per_bin;
+                            lobe[b] =
+                                double(total.lobe_hist[(s * k_lobes + l) * p.bins + b])
+                                * per_bin;
                     }
                 }
                 r.unscattered = double(total.unscattered) / n;

@@ -1,12 +1,12 @@
 #pragma once
 
-#include <loom/sim2d/cross_section.h>
-
 #include <array>
 #include <atomic>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <loom/sim2d/cross_section.h>
 
 namespace loom::sim2d {
 
@@ -20,15 +20,15 @@ enum class FiberSource {
 /// \brief Everything a sim2d run depends on (DESIGN.md, sim2d geometry and units).
 struct Sim2dParams {
     FiberSource fibers = FiberSource::Single;
-    CrossSection given;                ///< the cross-section for FiberSource::Given
-    double thread_radius = 10;         ///< R (Single, Random)
-    std::vector<double> fiber_radii;   ///< r per setting (Random)
-    double gap = 0.05;                 ///< d (Random)
-    int attempts = 20000;              ///< M (Random)
-    int configs = 500;                 ///< packings per fiber radius (Random; else 1)
-    long long rays = 1'000'000;        ///< rays per configuration
+    CrossSection given;               ///< the cross-section for FiberSource::Given
+    double thread_radius = 10;        ///< R (Single, Random)
+    std::vector<double> fiber_radii;  ///< r per setting (Random)
+    double gap = 0.05;                ///< d (Random)
+    int attempts = 20000;             ///< M (Random)
+    int configs = 500;                ///< packings per fiber radius (Random; else 1)
+    long long rays = 1'000'000;       ///< rays per configuration
     double eta = 1.55;
-    std::vector<double> sigma_a = {0};      ///< absorption per unit length, all in one trace
+    std::vector<double> sigma_a = {0};  ///< absorption per unit length, all in one trace
     std::vector<double> theta_i_deg = {0};  ///< longitudinal incidence angles
     int bins = 360;
     std::uint64_t seed = 0;
@@ -43,10 +43,12 @@ struct Sim2dParams {
 
 /// The distribution for one (fiber radius, theta_i, sigma_a).
 struct Sim2dResult {
-    std::optional<double> fiber_radius;  ///< nullopt for the single circle / given section
+    std::optional<double>
+        fiber_radius;  ///< nullopt for the single circle / given section
     double theta_i_deg = 0;
     double sigma_a = 0;
-    /// Energy per radian per incident ray; bin k covers [-pi + k 2pi/N, -pi + (k+1) 2pi/N).
+    /// Energy per radian per incident ray; bin k covers [-pi + k 2pi/N, -pi + (k+1)
+    /// 2pi/N).
     std::vector<double> intensity;
     /// Single circle only: R, TT, TRT and higher orders, by internal chords.
     std::optional<std::array<std::vector<double>, 4>> lobes;
@@ -55,7 +57,7 @@ struct Sim2dResult {
     double lost = 0;         ///< fraction of energy stopped by the interaction cap
     double mean_fibers = 0;  ///< fibers per cross-section, averaged over configurations
     double packing_fraction = 0;
-    long long rays = 0;      ///< rays traced for this result
+    long long rays = 0;  ///< rays traced for this result
 };
 
 struct Sim2dRun {
@@ -63,9 +65,10 @@ struct Sim2dRun {
     bool complete = true;  ///< false if stopped early; results then hold what finished
 };
 
-/// \brief Runs the cross-section simulation: for every fiber radius (or the single or given
-/// section) and every theta_i, traces `configs` x `rays` rays, tallying every sigma_a from
-/// the same paths (a ray's weight is exp(-sigma_a L) for its in-fiber 3D length L).
+/// \brief Runs the cross-section simulation: for every fiber radius (or the single or
+/// given section) and every theta_i, traces `configs` x `rays` rays, tallying every
+/// sigma_a from the same paths (a ray's weight is exp(-sigma_a L) for its in-fiber 3D
+/// length L).
 ///
 /// Work is split into (configuration, ray batch) units, each with its own RNG stream, and
 /// tallied in fixed point, so the result depends on the seed only, not on the thread

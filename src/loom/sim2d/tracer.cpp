@@ -1,7 +1,7 @@
+#include <cmath>
+
 #include <loom/math/fresnel.h>
 #include <loom/sim2d/tracer.h>
-
-#include <cmath>
 
 namespace loom::sim2d {
 
@@ -29,7 +29,8 @@ inline void snap_to_circle(const CircleGrid::Fiber& f, float& px, float& py, flo
 }
 
 /// Refracts unit d through a surface with unit normal (mx, my) facing the incoming side,
-/// cos_i = -d.m, index ratio k = n_incident / n_transmitted; no total internal reflection.
+/// cos_i = -d.m, index ratio k = n_incident / n_transmitted; no total internal
+/// reflection.
 inline void refract(float& dx, float& dy, float mx, float my, float cos_i, float k) {
     float cos_t = std::sqrt(std::max(0.0f, 1 - k * k * (1 - cos_i * cos_i)));
     float a = k * cos_i - cos_t;
@@ -51,7 +52,8 @@ RayPath trace_ray(const CircleGrid& grid, const Optics& optics, float y, Rng& rn
         if (hit.fiber < 0)
             return {interactions == 0 ? RayFate::Unscattered : RayFate::Scattered, dx, dy,
                     length, chords};
-        if (++interactions > max_interactions) return {RayFate::Lost, dx, dy, length, chords};
+        if (++interactions > max_interactions)
+            return {RayFate::Lost, dx, dy, length, chords};
 
         const CircleGrid::Fiber& f = fibers[std::size_t(hit.fiber)];
         float px = ox + hit.t * dx, py = oy + hit.t * dy, nx, ny;
@@ -76,12 +78,13 @@ RayPath trace_ray(const CircleGrid& grid, const Optics& optics, float y, Rng& rn
                 if (++interactions > max_interactions)
                     return {RayFate::Lost, dx, dy, length, chords};
                 float cos_in = dx * nx + dy * ny;
-                float sin_out = optics.eta_p * std::sqrt(std::max(0.0f, 1 - cos_in * cos_in));
+                float sin_out =
+                    optics.eta_p * std::sqrt(std::max(0.0f, 1 - cos_in * cos_in));
                 bool reflect = true;
                 if (sin_out < 1) {
                     float cos_out = std::sqrt(1 - sin_out * sin_out);
-                    reflect = rng.uniform_float() <
-                              fresnel_dielectric(optics.cos_theta * cos_out, optics.eta);
+                    reflect = rng.uniform_float() < fresnel_dielectric(
+                                  optics.cos_theta * cos_out, optics.eta);
                 }
                 if (!reflect) {
                     refract(dx, dy, -nx, -ny, cos_in, optics.eta_p);

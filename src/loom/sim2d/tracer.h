@@ -8,10 +8,11 @@ namespace loom::sim2d {
 /// \brief The optics of one 2D trace: fiber index eta and longitudinal incidence angle
 /// theta_i, reduced to the cross-section plane (supplement sec. 2, model-spec sec. 7).
 ///
-/// In-plane refraction uses the Bravais index eta' = sqrt(eta^2 - sin^2 theta) / cos theta;
-/// Fresnel uses the real eta at the true 3D incidence angle, cos = cos(theta_i) cos(gamma)
-/// for an in-plane angle gamma from the normal; a 2D path length l is l / cos(theta_t) in
-/// 3D, sin(theta_t) = sin(theta_i) / eta. At theta_i = 0 all reduce to the plain 2D trace.
+/// In-plane refraction uses the Bravais index eta' = sqrt(eta^2 - sin^2 theta) / cos
+/// theta; Fresnel uses the real eta at the true 3D incidence angle, cos = cos(theta_i)
+/// cos(gamma) for an in-plane angle gamma from the normal; a 2D path length l is l /
+/// cos(theta_t) in 3D, sin(theta_t) = sin(theta_i) / eta. At theta_i = 0 all reduce to
+/// the plain 2D trace.
 struct Optics {
     Optics(double eta, double theta_i_radians);
 
@@ -25,7 +26,7 @@ struct Optics {
 enum class RayFate : std::uint8_t {
     Scattered,    ///< left the thread after at least one interaction
     Unscattered,  ///< crossed the thread without touching a fiber
-    Lost,         ///< stopped by the interaction cap (e.g. trapped by internal reflection)
+    Lost,  ///< stopped by the interaction cap (e.g. trapped by internal reflection)
 };
 
 struct RayPath {
