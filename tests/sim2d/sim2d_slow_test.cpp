@@ -19,7 +19,9 @@ TEST(Sim2dSlow, SingleCircleMatchesExactAtFullResolution) {
     ASSERT_EQ(run.results.size(), 6u);
     for (const Sim2dResult& r : run.results)
         test::expect_matches_exact(
-            r, test::exact_single_circle(10, 1.55, r.sigma_a, r.theta_i_deg * test::k_pi / 180, 360),
+            r,
+            test::exact_single_circle(10, 1.55, r.sigma_a,
+                                      r.theta_i_deg * test::k_pi / 180, 360),
             p.rays);
 }
 

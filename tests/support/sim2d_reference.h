@@ -3,12 +3,13 @@
 // The exact single-circle azimuthal distribution, independent of the sim2d tracer, and
 // the bin-by-bin comparison of a simulation against it.
 
-#include <gtest/gtest.h>
-#include <loom/sim2d/simulation.h>
-
 #include <array>
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include <loom/sim2d/simulation.h>
 
 namespace loom::test {
 
@@ -25,13 +26,14 @@ inline double fresnel(double cos_i, double eta) {
 
 /// The exact single-circle distribution, written independently of the tracer: for an
 /// incident offset b = y / R, gamma = asin b, gamma_t = asin(b / eta'), lobe p leaves at
-/// phi_s = pi - 2 gamma + p (2 gamma_t - pi) with energy A_0 = F, A_p = (1-F)^2 F^(p-1) T^p,
-/// T = exp(-sigma_a 2 R cos(gamma_t) / cos(theta_t)). Integrated over b by the midpoint
-/// rule. Returns [lobe (0..3 = R, TT, TRT, higher)][bin] in intensity units.
-inline std::array<std::vector<double>, 4> exact_single_circle(double R, double eta, double sigma_a,
-                                                       double theta_i, int bins) {
-    const double eta_p = std::sqrt(eta * eta - std::sin(theta_i) * std::sin(theta_i)) /
-                         std::cos(theta_i);
+/// phi_s = pi - 2 gamma + p (2 gamma_t - pi) with energy A_0 = F, A_p = (1-F)^2 F^(p-1)
+/// T^p, T = exp(-sigma_a 2 R cos(gamma_t) / cos(theta_t)). Integrated over b by the
+/// midpoint rule. Returns [lobe (0..3 = R, TT, TRT, higher)][bin] in intensity units.
+inline std::array<std::vector<double>, 4> exact_single_circle(double R, double eta,
+                                                              double sigma_a,
+                                                              double theta_i, int bins) {
+    const double eta_p =
+        std::sqrt(eta * eta - std::sin(theta_i) * std::sin(theta_i)) / std::cos(theta_i);
     const double cos_theta_t = std::sqrt(1 - std::pow(std::sin(theta_i) / eta, 2));
     std::array<std::vector<double>, 4> out;
     for (auto& v : out) v.assign(std::size_t(bins), 0.0);
@@ -49,7 +51,8 @@ inline std::array<std::vector<double>, 4> exact_single_circle(double R, double e
             double phi = k_pi - 2 * gamma + p * (2 * gamma_t - k_pi);
             phi = std::remainder(phi, 2 * k_pi);  // [-pi, pi]
             int bin = std::min(bins - 1, int((phi + k_pi) / dphi));
-            out[std::size_t(std::min(p, 3))][std::size_t(bin)] += energy * (1.0 / n) / dphi;
+            out[std::size_t(std::min(p, 3))][std::size_t(bin)] +=
+                energy * (1.0 / n) / dphi;
         }
     }
     return out;
@@ -57,8 +60,9 @@ inline std::array<std::vector<double>, 4> exact_single_circle(double R, double e
 
 /// Every lobe and the total of \p sim against \p exact, bin by bin, within 5 Monte Carlo
 /// standard deviations (weights <= 1: a bin's variance is at most its mean mass / rays).
-inline void expect_matches_exact(const sim2d::Sim2dResult& sim, const std::array<std::vector<double>, 4>& exact,
-                          long long rays) {
+inline void expect_matches_exact(const sim2d::Sim2dResult& sim,
+                                 const std::array<std::vector<double>, 4>& exact,
+                                 long long rays) {
     const int bins = int(sim.intensity.size());
     const double dphi = 2 * k_pi / bins;
     ASSERT_TRUE(sim.lobes);
@@ -72,7 +76,8 @@ inline void expect_matches_exact(const sim2d::Sim2dResult& sim, const std::array
         }
     for (int k = 0; k < bins; ++k) {
         double e = exact[0][k] + exact[1][k] + exact[2][k] + exact[3][k];
-        EXPECT_NEAR(sim.intensity[k], e, 5 * std::sqrt(e * dphi / double(rays)) / dphi + 2e-4);
+        EXPECT_NEAR(sim.intensity[k], e,
+                    5 * std::sqrt(e * dphi / double(rays)) / dphi + 2e-4);
     }
 }
 
