@@ -4,6 +4,7 @@
 #include <exception>
 
 #include <loom/core/error.h>
+#include <loom/core/interrupt.h>
 #include <loom/core/log.h>
 #include <loom/core/parallel.h>
 
@@ -37,6 +38,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         std::fprintf(stderr, "loom: error: %s (command line)\n", e.what());
         return 2;
+    } catch (const loom::Interrupted&) {
+        return 130;
     } catch (const loom::Error& e) {
         std::fprintf(stderr, "loom: error: %s\n", e.what());
         return 2;

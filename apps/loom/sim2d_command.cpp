@@ -109,6 +109,7 @@ void run(Sim2dArgs& a) {
                      run.results.size(), a.out.empty() ? "" : " to " + a.out);
     if (!a.plot.empty() && !run.results.empty()) plot(json_path, a.plot, params);
     if (a.out.empty() && !a.plot.empty()) std::filesystem::remove(json_path);
+    if (!run.complete) throw Interrupted{};
 }
 
 }  // namespace

@@ -115,6 +115,28 @@ TEST(Cli, Sim2dBadFlagsGiveOneLineAndExitCode2) {
     expect_one_line_error(run("sim2d --bins 0"), "bins");
 }
 
+TEST(Cli, Sim2dCtrlCWritesWhatFinishedAndExits130) {
+    auto path = std::filesystem::temp_directory_path()
+                / ("loom_cli_int_" + std::to_string(::getpid()) + ".json");
+    // A run far too long to finish, interrupted after two seconds.
+    std::string cmd =
+        "sh -c '" + std::string(LOOM_EXE)
+        + " sim2d --fibers random --fiber-radius 0.5 --configs 500 -q --out "
+        + path.string() + " & p=$!; sleep 2; kill -INT $p; wait $p; echo $?'";
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    char buf[64] = {};
+    std::size_t n = std::fread(buf, 1, sizeof buf - 1, pipe);
+    ::pclose(pipe);
+    EXPECT_EQ(std::string(buf, n), "130\n");
+    std::ifstream in(path);
+    ASSERT_TRUE(in) << "no output written";
+    auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["complete"], false);
+    ASSERT_EQ(j["results"].size(), 1u);
+    EXPECT_GT(j["results"][0]["rays"].get<long long>(), 0);
+    std::filesystem::remove(path);
+}
+
 TEST(Cli, OutWritesTheJsonFile) {
     auto path = std::filesystem::temp_directory_path()
                 / ("loom_cli_out_" + std::to_string(::getpid()) + ".json");

@@ -19,4 +19,8 @@ public:
     bool interrupted() const { return flag().load(); }
 };
 
+/// Thrown by a command after it has written the work finished before a Ctrl-C; the CLI
+/// exits with 130 (128 + SIGINT), as shells expect of an interrupted program.
+struct Interrupted {};
+
 }  // namespace loom

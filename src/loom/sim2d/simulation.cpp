@@ -58,12 +58,16 @@ struct Sections {
     std::vector<std::unique_ptr<CircleGrid>> grids;
 };
 
-Sections build_sections(const Sim2dParams& p, std::size_t radius_index) {
+/// Stops early (leaving later sections empty) once \p stopped() is true.
+template <typename Stopped>
+Sections build_sections(const Sim2dParams& p, std::size_t radius_index,
+                        const Stopped& stopped) {
     Sections s;
     const int n = p.effective_configs();
     s.sections.resize(std::size_t(n));
     s.grids.resize(std::size_t(n));
     parallel_for(std::uint64_t(n), [&](std::uint64_t c) {
+        if (stopped()) return;
         CrossSection cs;
         if (p.fibers == FiberSource::Single) {
             cs = single_circle(p.thread_radius);
@@ -146,7 +150,7 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
 
     Sim2dRun run;
     for (std::size_t ri = 0; ri < n_radii && !stopped(); ++ri) {
-        Sections sec = build_sections(p, ri);
+        Sections sec = build_sections(p, ri, stopped);
         double mean_fibers = 0, packing = 0;
         for (const CrossSection& cs : sec.sections) {
             mean_fibers += double(cs.fibers.size()) / configs;
