@@ -26,7 +26,8 @@ namespace {
 struct Sim2dArgs {
     std::string fibers = "single";
     double thread_radius = 10;
-    bool thread_radius_given = false;
+    CLI::Option* thread_radius_option = nullptr;  ///< given? (a file's default differs)
+    CLI::Option* configs_option = nullptr;
     std::string fiber_radius = "1";
     std::string sigma_a = "0", theta_i = "0";
     std::string out, plot;
@@ -45,7 +46,7 @@ sim2d::Sim2dParams make_params(Sim2dArgs& a) {
         p.fiber_radii = parse_list(a.fiber_radius, "--fiber-radius");
     } else {
         p.fibers = sim2d::FiberSource::Given;
-        p.given = io::read_circles_file(a.fibers, a.thread_radius_given
+        p.given = io::read_circles_file(a.fibers, a.thread_radius_option->count() > 0
                                                       ? std::optional(a.thread_radius)
                                                       : std::nullopt);
     }
@@ -73,8 +74,7 @@ void plot(const std::string& json_path, const std::string& png,
 
 void run(Sim2dArgs& a) {
     sim2d::Sim2dParams params = make_params(a);
-    params.validate();
-    if (params.fibers != sim2d::FiberSource::Random && params.configs != 500)
+    if (params.fibers != sim2d::FiberSource::Random && a.configs_option->count() > 0)
         spdlog::warn(
             "--configs applies to random packings only; the cross-section is fixed");
 
@@ -87,10 +87,8 @@ void run(Sim2dArgs& a) {
         spdlog::info(
             "r = {}, theta_i = {} deg, sigma_a = {}: scattered {:.4f}, "
             "unscattered {:.4f}, absorbed {:.4f}, lost {:.2e} ({} rays)",
-            r.fiber_radius ? fmt::format("{}", *r.fiber_radius) : "single", r.theta_i_deg,
-            r.sigma_a,
-            1 - r.absorbed - r.lost - (params.include_unscattered ? 0 : r.unscattered),
-            r.unscattered, r.absorbed, r.lost, r.rays);
+            r.fiber_radius ? fmt::format("{}", *r.fiber_radius) : a.fibers, r.theta_i_deg,
+            r.sigma_a, r.scattered, r.unscattered, r.absorbed, r.lost, r.rays);
     spdlog::info("{} results in {:.1f} s", run.results.size(), timer.seconds());
 
     std::string json_path = a.out;
@@ -123,18 +121,20 @@ void add_sim2d_command(CLI::App& app) {
                     "single (one circle of radius R), random (packings), or a file of "
                     "circles 'x y r' per line")
         ->capture_default_str();
-    cmd->add_option("--thread-radius", a->thread_radius,
-                    "R, the thread's radius (for a file: default encloses all fibers)")
-        ->capture_default_str()
-        ->each([a](const std::string&) { a->thread_radius_given = true; });
+    a->thread_radius_option =
+        cmd->add_option(
+               "--thread-radius", a->thread_radius,
+               "R, the thread's radius (for a file: default encloses all fibers)")
+            ->capture_default_str();
     cmd->add_option("--fiber-radius", a->fiber_radius, "r, one or a comma list (random)")
         ->capture_default_str();
     cmd->add_option("--gap", p.gap, "d, minimum gap between fibers (random)")
         ->capture_default_str();
     cmd->add_option("--attempts", p.attempts, "M, placement attempts (random)")
         ->capture_default_str();
-    cmd->add_option("--configs", p.configs, "Random packings per fiber radius")
-        ->capture_default_str();
+    a->configs_option =
+        cmd->add_option("--configs", p.configs, "Random packings per fiber radius")
+            ->capture_default_str();
     cmd->add_option("--rays", p.rays, "Rays per configuration")->capture_default_str();
     cmd->add_option("--eta", p.eta, "Fiber index of refraction")->capture_default_str();
     cmd->add_option("--sigma-a", a->sigma_a,

@@ -220,11 +220,10 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
                 r.theta_i_deg = p.theta_i_deg[ti];
                 r.sigma_a = p.sigma_a[s];
                 r.intensity.resize(std::size_t(p.bins));
-                double scattered = 0;
                 for (int b = 0; b < p.bins; ++b) {
                     std::uint64_t h = total.hist[s * p.bins + b];
                     r.intensity[b] = double(h) * per_bin;
-                    scattered += double(h) / k_fixed_scale / n;
+                    r.scattered += double(h) / k_fixed_scale / n;
                 }
                 if (single) {
                     r.lobes.emplace();
@@ -240,7 +239,7 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
                 r.unscattered = double(total.unscattered) / n;
                 r.lost = double(total.lost[s]) / k_fixed_scale / n;
                 double unscattered_energy = p.include_unscattered ? 0 : r.unscattered;
-                r.absorbed = std::max(0.0, 1 - scattered - unscattered_energy - r.lost);
+                r.absorbed = std::max(0.0, 1 - r.scattered - unscattered_energy - r.lost);
                 r.mean_fibers = mean_fibers;
                 r.packing_fraction = packing;
                 r.rays = (long long)total.rays;

@@ -52,6 +52,7 @@ struct Sim2dResult {
     std::vector<double> intensity;
     /// Single circle only: R, TT, TRT and higher orders, by internal chords.
     std::optional<std::array<std::vector<double>, 4>> lobes;
+    double scattered = 0;    ///< fraction of energy in the histogram
     double unscattered = 0;  ///< fraction of rays that hit no fiber
     double absorbed = 0;     ///< fraction of energy absorbed
     double lost = 0;         ///< fraction of energy stopped by the interaction cap
