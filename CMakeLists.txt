@@ -41,6 +41,7 @@ add_subdirectory(src/loom/core)
 add_subdirectory(src/loom/math)
 add_subdirectory(src/loom/fiber)
 add_subdirectory(src/loom/sim2d)
+add_subdirectory(src/loom/fit)
 add_subdirectory(src/loom/io)
 add_subdirectory(apps/loom)
 

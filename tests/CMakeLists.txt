@@ -25,10 +25,12 @@ loom_test_suite(math_tests LABEL fast
 loom_test_suite(fiber_tests LABEL fast
     SOURCES fiber/chiang_derivative_test.cpp fiber/chiang_sampling_test.cpp
             fiber/chiang_test.cpp fiber/fiber_frame_test.cpp fiber/furnace_test.cpp
+            fiber/thread_derivative_test.cpp fiber/thread_sampling_test.cpp
+            fiber/thread_test.cpp
     LIBS loom_fiber)
 
 loom_test_suite(fiber_slow_tests LABEL slow
-    SOURCES fiber/chiang_slow_test.cpp
+    SOURCES fiber/chiang_slow_test.cpp fiber/thread_slow_test.cpp
     LIBS loom_fiber)
 
 loom_test_suite(sim2d_tests LABEL fast
@@ -49,3 +51,8 @@ loom_test_suite(app_tests LABEL fast
     LIBS loom_core nlohmann_json::nlohmann_json)
 target_compile_definitions(app_tests PRIVATE LOOM_EXE="$<TARGET_FILE:loom>")
 add_dependencies(app_tests loom)
+
+loom_test_suite(fit_tests LABEL fast
+    SOURCES fit/adam_test.cpp fit/azimuthal_curve_test.cpp fit/fitter_test.cpp
+            fit/models_test.cpp fit/parameters_test.cpp
+    LIBS loom_fit loom_sim2d)

@@ -1,11 +1,13 @@
 add_executable(loom
     arguments.cpp  arguments.h
                    commands.h
+    fit_command.cpp
     furnace_command.cpp
     main.cpp
+    plotting.cpp   plotting.h
     sim2d_command.cpp
 )
-target_link_libraries(loom PRIVATE loom_io loom_sim2d loom_fiber loom_core CLI11::CLI11
+target_link_libraries(loom PRIVATE loom_io loom_fit loom_sim2d loom_fiber loom_core CLI11::CLI11
     nlohmann_json::nlohmann_json loom_warnings)
 # --plot runs the matplotlib script from the source tree.
 target_compile_definitions(loom PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

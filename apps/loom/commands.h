@@ -7,6 +7,7 @@ namespace loom::app {
 /// Each subcommand registers its options on \p app and sets a callback that loads its
 /// inputs, calls one library entry point and writes its outputs. A callback reports bad
 /// input by throwing loom::Error.
+void add_fit_command(CLI::App& app);
 void add_furnace_command(CLI::App& app);
 void add_sim2d_command(CLI::App& app);
 

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
                                      : loom::Verbosity::Normal);
         loom::set_thread_count(threads);
     });
+    loom::app::add_fit_command(app);
     loom::app::add_furnace_command(app);
     loom::app::add_sim2d_command(app);
 

@@ -1,7 +1,6 @@
 // loom sim2d: light through the cross-section of a thread (supplement sec. 1.2).
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
@@ -18,6 +17,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "plotting.h"
 
 namespace loom::app {
 
@@ -58,18 +58,13 @@ sim2d::Sim2dParams make_params(Sim2dArgs& a) {
 void plot(const std::string& json_path, const std::string& png,
           const sim2d::Sim2dParams& params) {
     const bool single = params.fibers == sim2d::FiberSource::Single;
-    const std::string script = std::string(LOOM_SOURCE_DIR) + "/scripts/plot/sim2d.py";
-    const char* python =
-        ::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
     std::string kind = single ? fmt::format("fig3 --theta-i {} --sigma-a {}",
                                             params.theta_i_deg[0], params.sigma_a[0])
                               : "curves";
-    std::string cmd =
-        fmt::format("'{}' '{}' {} '{}' '{}'", python, script, kind, png, json_path);
-    spdlog::info("plotting: {}", cmd);
-    require(std::system(cmd.c_str()) == 0,
-            "plotting failed (it needs python3-matplotlib; scripts/setup.sh installs it)",
-            "--plot " + png);
+    run_plot_script(
+        "sim2d.py",
+        fmt::format("{} {} {}", kind, shell_quote(png), shell_quote(json_path)),
+        "--plot " + png);
 }
 
 void run(Sim2dArgs& a) {

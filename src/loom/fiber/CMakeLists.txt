@@ -5,5 +5,6 @@ add_library(loom_fiber STATIC
                  fiber_frame.h
     furnace.cpp  furnace.h
                  lobes.h
+                 thread.h
 )
 target_link_libraries(loom_fiber PUBLIC loom_math loom_core PRIVATE loom_warnings)

@@ -3,13 +3,14 @@
 #include <variant>
 
 #include <loom/fiber/chiang.h>
+#include <loom/fiber/thread.h>
 
 namespace loom::fiber {
 
 /// \brief The closed list of fiber-level scattering models a renderer or an analysis can
 /// hold, in RGB at Loom's Float precision. To add a model, add it here; the dispatchers
 /// below then cover it (lajolla's std::variant pattern).
-using Bcsdf = std::variant<ChiangBcsdf<Float, 3>>;
+using Bcsdf = std::variant<ChiangBcsdf<Float, 3>, ThreadBcsdf<Float, 3>>;
 using BcsdfSampleRgb = BcsdfSample<Float, 3>;
 
 /// The projected BCSDF of \p model (see ChiangBcsdf::eval for the meaning).

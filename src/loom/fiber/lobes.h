@@ -78,6 +78,27 @@ private:
     bool m_log_domain = false;
 };
 
+/// The refraction geometry of one hit on a circular cross-section (see single_chord()).
+template <typename T>
+struct Chord {
+    T gamma_o;  ///< asin(h): incidence angle in the normal plane
+    T gamma_t;  ///< asin(h / eta'): refracted angle in the normal plane
+    T length;   ///< 3D length of one chord, in units of the circle's radius
+};
+
+/// \brief Refraction of a ray at offset \p h into a cylinder of index \p eta, seen at
+/// longitudinal angle theta (given as sin and cos): the in-plane angle follows the
+/// Bravais index eta' = sqrt(eta^2 - sin^2 theta) / cos theta, and one chord has 3D
+/// length 2 cos gamma_t / cos theta_t (sin theta_t = sin theta / eta) per unit radius.
+template <typename T>
+Chord<T> single_chord(const T& h, const T& sin_theta, const T& cos_theta, const T& eta) {
+    T cos_theta_t = safe_sqrt(T(1) - sqr(T(sin_theta / eta)));
+    T eta_p = safe_sqrt(T(sqr(eta) - sqr(sin_theta))) / cos_theta;
+    T sin_gamma_t = clamp(T(h / eta_p), -1, 1);
+    return {safe_asin(h), safe_asin(sin_gamma_t),
+            T(T(2) * safe_sqrt(T(1) - sqr(sin_gamma_t)) / cos_theta_t)};
+}
+
 /// \brief Azimuthal deflection of lobe p for a ray entering at gamma_o and refracting to
 /// gamma_t: Phi = 2 p gamma_t - 2 gamma_o + p pi (Chiang et al. 2016, eq. 9).
 template <typename T>

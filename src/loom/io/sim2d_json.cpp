@@ -1,3 +1,9 @@
+#include <cmath>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include <loom/core/error.h>
 #include <loom/io/sim2d_json.h>
 
 namespace loom::io {
@@ -51,6 +57,78 @@ nlohmann::ordered_json sim2d_to_json(const sim2d::Sim2dParams& p,
             {"bins", p.bins},
             {"complete", run.complete},
             {"results", results}};
+}
+
+}  // namespace loom::io
+
+namespace loom::io {
+
+namespace {
+
+template <typename V>
+V field(const nlohmann::json& j, const char* key, const std::string& where) {
+    auto it = j.find(key);
+    if (it == j.end()) throw Error(fmt::format("missing field '{}'", key), where);
+    try {
+        return it->get<V>();
+    } catch (const nlohmann::json::exception&) {
+        throw Error(fmt::format("field '{}' has the wrong type", key), where);
+    }
+}
+
+}  // namespace
+
+Sim2dFile read_sim2d_file(const std::filesystem::path& path) {
+    const std::string where = path.string();
+    std::ifstream in(path);
+    if (!in) throw Error("cannot open the file", where);
+    nlohmann::json doc;
+    try {
+        doc = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw Error(fmt::format("not valid JSON (byte {})", e.byte), where);
+    }
+    if (!doc.is_object() || doc.value("schema", "") != "loom.sim2d/1")
+        throw Error("not a loom.sim2d/1 file (schema field)", where);
+
+    Sim2dFile file;
+    const nlohmann::json params = field<nlohmann::json>(doc, "params", where);
+    file.thread_radius = field<double>(params, "thread_radius", where);
+    file.eta = field<double>(params, "eta", where);
+    file.bins = field<int>(doc, "bins", where);
+    file.complete = field<bool>(doc, "complete", where);
+    if (!(file.thread_radius > 0 && std::isfinite(file.thread_radius)))
+        throw Error("thread_radius must be positive", where);
+    if (!(file.eta > 1 && file.eta <= 4)) throw Error("eta must be in (1, 4]", where);
+    if (file.bins < 4 || file.bins > 100000)
+        throw Error(fmt::format("bins = {} is outside [4, 100000]", file.bins), where);
+
+    const nlohmann::json results = field<nlohmann::json>(doc, "results", where);
+    if (!results.is_array()) throw Error("'results' is not an array", where);
+    for (size_t i = 0; i < results.size(); ++i) {
+        const std::string at = fmt::format("{}: results[{}]", where, i);
+        const nlohmann::json& j = results[i];
+        sim2d::Sim2dResult r;
+        if (j.contains("fiber_radius") && !j["fiber_radius"].is_null())
+            r.fiber_radius = field<double>(j, "fiber_radius", at);
+        r.theta_i_deg = field<double>(j, "theta_i_deg", at);
+        r.sigma_a = field<double>(j, "sigma_a", at);
+        r.intensity = field<std::vector<double>>(j, "intensity", at);
+        r.unscattered = j.value("unscattered", 0.0);
+        r.absorbed = j.value("absorbed", 0.0);
+        r.lost = j.value("lost", 0.0);
+        r.mean_fibers = j.value("mean_fibers", 0.0);
+        r.packing_fraction = j.value("packing_fraction", 0.0);
+        r.rays = j.value("rays", 0LL);
+        if (int(r.intensity.size()) != file.bins)
+            throw Error(fmt::format("{} intensity bins, the file says {}",
+                                    r.intensity.size(), file.bins),
+                        at);
+        for (double v : r.intensity)
+            if (!std::isfinite(v)) throw Error("non-finite intensity", at);
+        file.results.push_back(std::move(r));
+    }
+    return file;
 }
 
 }  // namespace loom::io

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -16,5 +17,20 @@ namespace loom::io {
 nlohmann::ordered_json sim2d_to_json(const sim2d::Sim2dParams& params,
                                      const std::string& fibers_label,
                                      const sim2d::Sim2dRun& run);
+
+/// What a fit needs from a `loom.sim2d/1` file.
+struct Sim2dFile {
+    double thread_radius = 0;  ///< R, the unit of length of the file's sigma_a
+    double eta = 0;
+    int bins = 0;
+    bool complete = true;
+    /// fiber_radius, theta_i_deg, sigma_a, intensity, unscattered, absorbed, lost,
+    /// mean_fibers, packing_fraction, rays of every result, in file order.
+    std::vector<sim2d::Sim2dResult> results;
+};
+
+/// \brief Reads a `loom.sim2d/1` file. Throws Error naming the file for unreadable or
+/// malformed JSON, a different schema, and missing, mistyped or inconsistent fields.
+Sim2dFile read_sim2d_file(const std::filesystem::path& path);
 
 }  // namespace loom::io

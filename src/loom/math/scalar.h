@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <type_traits>
 
@@ -20,6 +21,7 @@ inline constexpr double InvPi = 1 / Pi;
 inline constexpr double Inv2Pi = 1 / (2 * Pi);
 inline constexpr double Inv4Pi = 1 / (4 * Pi);
 inline constexpr double PiOver2 = Pi / 2;
+inline constexpr double Infinity = std::numeric_limits<double>::infinity();
 
 /// \brief The plain value of a scalar: the number itself for float and double, the value
 /// part for forward-mode autodiff scalars (Eigen::AutoDiffScalar). Used for branches and

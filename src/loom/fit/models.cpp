@@ -1,0 +1,129 @@
+#include <algorithm>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include <loom/core/error.h>
+#include <loom/fit/models.h>
+
+namespace loom::fit {
+
+std::string model_name(ModelKind kind) {
+    switch (kind) {
+        case ModelKind::Thread:
+            return "thread";
+        case ModelKind::ZhuLike:
+            return "zhu";
+        case ModelKind::ZhuImproved:
+            return "zhu-improved";
+    }
+    return "?";
+}
+
+ModelKind parse_model(const std::string& name) {
+    for (ModelKind k : {ModelKind::Thread, ModelKind::ZhuLike, ModelKind::ZhuImproved})
+        if (model_name(k) == name) return k;
+    throw Error(fmt::format("unknown model '{}' (thread, zhu or zhu-improved)", name),
+                "fit");
+}
+
+namespace {
+
+/// The mean single-chord transmittance over the offsets at sigma_a.
+double mean_transmittance(const AzimuthalGeometry& g, double sigma_a) {
+    double sum = 0;
+    for (double l : g.chord) sum += std::exp(-sigma_a * l);
+    return sum / double(g.chord.size());
+}
+
+double at_least(double x, double floor) {
+    return std::max(x, floor);
+}
+
+}  // namespace
+
+AzimuthalModel::AzimuthalModel(ModelKind kind, bool joint,
+                               std::vector<AzimuthalGeometry> geometries,
+                               std::span<const TargetSummary> summaries)
+    : m_kind(kind), m_joint(joint), m_geometries(std::move(geometries)) {
+    require(!m_geometries.empty() && summaries.size() == m_geometries.size(),
+            "a model needs one target summary per incidence angle", "fit");
+    require(joint || m_geometries.size() == 1,
+            "a per-angle fit takes exactly one incidence angle", "fit");
+    // Initial guesses: lobe energies split the targets' forward and back energy.
+    double forward = 0, back = 0, sigma = 0, transmittance = 0;
+    for (size_t i = 0; i < summaries.size(); ++i) {
+        forward += summaries[i].forward / double(summaries.size());
+        back += summaries[i].back / double(summaries.size());
+        sigma += at_least(summaries[i].sigma_a_guess, 1e-3) / double(summaries.size());
+    }
+    for (const AzimuthalGeometry& g : m_geometries)
+        transmittance += mean_transmittance(g, sigma) / double(m_geometries.size());
+    transmittance = at_least(transmittance, 1e-3);
+    const ParameterSpec sigma_spec{"sigma_a", sigma, 0, Infinity, 0.05};
+    auto beta = [](const char* name, double x) {
+        return ParameterSpec{name, x, 0.01, 1, 0.05};
+    };
+
+    switch (kind) {
+        case ModelKind::Thread: {
+            double l0 = at_least(0.3 * back, 1e-3);
+            double l1 = at_least(forward / transmittance, 1e-3);
+            double l2 = at_least(0.7 * back / transmittance, 1e-3);
+            if (joint) {
+                m_parameters = {{"r0a", 0, -Infinity, Infinity, 0.02},
+                                {"r0b", 0, -Infinity, Infinity, 0.02},
+                                {"r0c", l0, -Infinity, Infinity, 0.02},
+                                {"r1a", l1, 0, Infinity, 0.05},
+                                {"r2a", 0.5 / l2, 0, Infinity, 0.05},
+                                {"r2b", 0.5 / l2, 1e-3, Infinity, 0.05},
+                                {"r2c", 0, -Infinity, Infinity, 0.02}};
+            } else {
+                m_parameters = {{"lambda_0", l0, 0, Infinity, 0.05},
+                                {"lambda_1", l1, 0, Infinity, 0.05},
+                                {"lambda_2", l2, 0, Infinity, 0.05}};
+            }
+            m_parameters.push_back(beta("beta_0", 0.6));
+            m_parameters.push_back(beta("beta_1", 0.5));
+            m_parameters.push_back(beta("beta_2", 0.6));
+            m_parameters.push_back(sigma_spec);
+            break;
+        }
+        case ModelKind::ZhuLike:
+            m_parameters = {sigma_spec, beta("beta", 0.5), {"d_b", 0.5, 0, 1, 0.05}};
+            break;
+        case ModelKind::ZhuImproved:
+            m_parameters = {
+                sigma_spec,
+                beta("beta", 0.5),
+                {"back_energy", at_least(0.5 * back, 1e-3), 0, Infinity, 0.05},
+                {"back_width", 1.0, 0.02, Pi, 0.05}};
+            break;
+    }
+}
+
+fiber::ThreadParams<double, 3> AzimuthalModel::thread_params(std::span<const double> x,
+                                                             double beta_m) const {
+    require(m_kind == ModelKind::Thread, "only the thread model is a thread BCSDF",
+            "fit");
+    LOOM_DCHECK(x.size() == m_parameters.size());
+    fiber::ThreadParams<double, 3> t;
+    const int nl = m_joint ? 7 : 3;
+    if (m_joint) {
+        t.scale.form = fiber::ScaleForm::Eq5;
+        t.scale.r0a = x[0], t.scale.r0b = x[1], t.scale.r0c = x[2], t.scale.r1a = x[3];
+        t.scale.r2a = x[4], t.scale.r2b = x[5], t.scale.r2c = x[6];
+    } else {
+        t.scale.form = fiber::ScaleForm::Constant;
+        t.scale.lambda = {x[0], x[1], x[2]};
+    }
+    for (int p = 0; p < 3; ++p) {
+        t.beta_n[p] = x[nl + p];
+        t.beta_m[p] = beta_m;
+    }
+    t.sigma_a = Spectrum<double, 3>(x[nl + 3]);
+    t.eta = m_geometries.front().eta;
+    return t;
+}
+
+}  // namespace loom::fit

@@ -1,0 +1,200 @@
+#pragma once
+
+#include <cmath>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <loom/fiber/lobes.h>
+#include <loom/fiber/thread.h>
+#include <loom/fit/azimuthal_curve.h>
+#include <loom/fit/parameters.h>
+
+namespace loom::fit {
+
+/// The azimuthal models that `loom fit` compares (docs/fitting.md).
+enum class ModelKind {
+    /// The thread BCSDF S_t (supplement eq. 4): R, TT, TRT lobes with free scale
+    /// factors lambda_p (constants, or eq. 5 in cos theta_i when joint), free azimuthal
+    /// roughnesses beta_p and a free effective sigma_a.
+    Thread,
+    /// Our reconstruction of the ply-level model of Zhu et al. 2023: a single fiber's R
+    /// (uniform in azimuth), TT and TRT (one logistic roughness), plus a backscatter lobe
+    /// uniform over the back half-plane whose energy is the dual-scattering aggregate
+    /// A_b(a_f, a_b) of the fiber's forward and backward albedos (model-spec 3.1), times
+    /// a
+    /// free density factor d_b. Free: sigma_a, beta, d_b.
+    ZhuLike,
+    /// The supplement's ablation of Zhu et al.: the same fiber lobes, the backscatter
+    /// lobe
+    /// a Gaussian around dphi = 0 with free energy and width, no aggregation terms.
+    /// Free: sigma_a, beta, backscatter energy and width.
+    ZhuImproved,
+};
+
+/// "thread", "zhu", "zhu-improved".
+std::string model_name(ModelKind kind);
+/// The inverse of model_name(); throws Error for an unknown name.
+ModelKind parse_model(const std::string& name);
+
+/// Energy of a target histogram in the forward (|phi_s| < 90 deg) and back half-planes,
+/// and a starting sigma_a (per unit thread radius): what initial guesses are made from.
+struct TargetSummary {
+    double forward = 0, back = 0;
+    double sigma_a_guess = 0.01;
+};
+
+/// \brief One model's azimuthal curves at a set of incidence angles, all from one
+/// parameter vector: a single angle for a per-angle fit, several for a joint fit (where
+/// the thread's lambda_p follow eq. 5).
+class AzimuthalModel {
+public:
+    /// \param summaries one per geometry: initial guesses come from the targets.
+    AzimuthalModel(ModelKind kind, bool joint, std::vector<AzimuthalGeometry> geometries,
+                   std::span<const TargetSummary> summaries);
+
+    ModelKind kind() const { return m_kind; }
+    bool joint() const { return m_joint; }
+    const std::vector<ParameterSpec>& parameters() const { return m_parameters; }
+    const std::vector<AzimuthalGeometry>& geometries() const { return m_geometries; }
+
+    /// \brief The model's curve at geometry \p angle for parameter values \p x, in sim2d
+    /// bin order, as energy per radian per incident ray (the unit of a sim2d histogram).
+    ///
+    /// On T = Dual<K> the curve carries exact derivatives with respect to whatever \p x
+    /// carries: the bin integrals are computed in double together with their partial
+    /// derivatives (logistic scale, Gaussian width, sigma_a) and joined to x's
+    /// derivatives by the chain rule.
+    template <typename T>
+    std::vector<T> curve(std::span<const T> x, int angle) const;
+
+    /// The thread BCSDF for fitted values \p x (Thread model only): sigma_a in every
+    /// channel, the lambdas as fitted, longitudinal roughnesses at \p beta_m (azimuthal
+    /// targets do not constrain them).
+    fiber::ThreadParams<double, 3> thread_params(std::span<const double> x,
+                                                 double beta_m = 0.3) const;
+
+private:
+    /// value + sum_i partial_i (x_i - value(x_i)): a T with value \p value whose
+    /// derivatives are those of x_i times partial_i. Exact for the chain rule.
+    template <typename T>
+    static T linearised(double value, double partial1, const T& x1, double partial2 = 0,
+                        const T* x2 = nullptr) {
+        T r = T(value) + T(partial1) * (x1 - T(value_of(x1)));
+        if (x2) r += T(partial2) * (*x2 - T(value_of(*x2)));
+        return r;
+    }
+
+    template <typename T>
+    std::vector<T> thread_curve(std::span<const T> x, const AzimuthalGeometry& g) const;
+    template <typename T>
+    std::vector<T> zhu_curve(std::span<const T> x, const AzimuthalGeometry& g) const;
+
+    ModelKind m_kind;
+    bool m_joint;
+    std::vector<AzimuthalGeometry> m_geometries;
+    std::vector<ParameterSpec> m_parameters;
+};
+
+template <typename T>
+std::vector<T> AzimuthalModel::curve(std::span<const T> x, int angle) const {
+    LOOM_DCHECK(x.size() == m_parameters.size());
+    const AzimuthalGeometry& g = m_geometries[angle];
+    std::vector<T> dphi_curve =
+        m_kind == ModelKind::Thread ? thread_curve(x, g) : zhu_curve(x, g);
+    // dphi bin j is sim2d bin N - 1 - j; masses become densities per radian.
+    std::vector<T> out(dphi_curve.size());
+    const size_t n = out.size();
+    for (size_t j = 0; j < n; ++j) out[n - 1 - j] = dphi_curve[j] / T(g.bin_width);
+    return out;
+}
+
+template <typename T>
+std::vector<T> AzimuthalModel::thread_curve(std::span<const T> x,
+                                            const AzimuthalGeometry& g) const {
+    using std::exp;
+    // Parameters: [lambda_0..2 | r0a r0b r0c r1a r2a r2b r2c], beta_0..2, sigma_a.
+    const int nl = m_joint ? 7 : 3;
+    std::array<T, 3> lambda;
+    if (m_joint) {
+        fiber::ScaleFactors<T> s;
+        s.form = fiber::ScaleForm::Eq5;
+        s.r0a = x[0], s.r0b = x[1], s.r0c = x[2], s.r1a = x[3];
+        s.r2a = x[4], s.r2b = x[5], s.r2c = x[6];
+        lambda = s(T(std::cos(radians(g.theta_i_deg))));
+    } else {
+        lambda = {x[0], x[1], x[2]};
+    }
+    const T& sigma_a = x[nl + 3];
+    const double sigma = value_of(sigma_a);
+    const size_t nh = g.h.size();
+    std::vector<double> one(nh, 1.0), zero(nh, 0.0), tr(nh), dtr(nh);
+    for (size_t k = 0; k < nh; ++k) {
+        tr[k] = exp(-sigma * g.chord[k]);
+        dtr[k] = -g.chord[k] * tr[k];
+    }
+    std::vector<T> out(g.bins, T(0));
+    for (int p = 0; p < 3; ++p) {
+        T s = fiber::azimuthal_scale(T(x[nl + p]));
+        LobeMasses m = p == 0 ? logistic_lobe_masses(g, p, value_of(s), one, zero)
+                              : logistic_lobe_masses(g, p, value_of(s), tr, dtr);
+        for (int j = 0; j < g.bins; ++j)
+            out[j] += lambda[p]
+                      * linearised(m.mass[j], m.d_scale[j], s, m.d_sigma_a[j], &sigma_a);
+    }
+    return out;
+}
+
+template <typename T>
+std::vector<T> AzimuthalModel::zhu_curve(std::span<const T> x,
+                                         const AzimuthalGeometry& g) const {
+    using std::exp;
+    // Parameters: sigma_a, beta, then d_b (ZhuLike) or energy, width (ZhuImproved).
+    const T& sigma_a = x[0];
+    const double sigma = value_of(sigma_a);
+    T s = fiber::azimuthal_scale(T(x[1]));
+    const size_t nh = g.h.size();
+    // Chiang's single-fiber attenuations: A_1 = (1-f)^2 T, A_2 = (1-f)^2 f T^2.
+    std::vector<double> a1(nh), da1(nh), a2(nh), da2(nh);
+    double mean_f = 0;
+    for (size_t k = 0; k < nh; ++k) {
+        double f = g.fresnel[k], t = exp(-sigma * g.chord[k]);
+        a1[k] = sqr(1 - f) * t;
+        da1[k] = -g.chord[k] * a1[k];
+        a2[k] = sqr(1 - f) * f * t * t;
+        da2[k] = -2 * g.chord[k] * a2[k];
+        mean_f += f / double(nh);
+    }
+    LobeMasses tt = logistic_lobe_masses(g, 1, value_of(s), a1, da1);
+    LobeMasses trt = logistic_lobe_masses(g, 2, value_of(s), a2, da2);
+    std::vector<double> full = uniform_masses(g.bins, Pi);
+    std::vector<double> back_half = uniform_masses(g.bins, PiOver2);
+
+    std::vector<T> out(g.bins);
+    T forward = T(0), back = T(0);
+    for (int j = 0; j < g.bins; ++j) {
+        out[j] = T(mean_f * full[j])
+                 + linearised(tt.mass[j], tt.d_scale[j], s, tt.d_sigma_a[j], &sigma_a)
+                 + linearised(trt.mass[j], trt.d_scale[j], s, trt.d_sigma_a[j], &sigma_a);
+        // The share of bin j in the back half-plane |dphi| < pi/2.
+        double share = back_half[j] * Pi / g.bin_width;
+        back += out[j] * T(share);
+        forward += out[j] * T(1 - share);
+    }
+    if (m_kind == ModelKind::ZhuLike) {
+        // Dual-scattering backscatter energy (Zinke et al. 2008; model-spec 3.1).
+        T af = value_of(forward) < 0.999 ? forward : T(0.999);
+        T q = T(1) - sqr(af);
+        T ab = back * sqr(af) / q + back * sqr(back) * sqr(af) / (q * q * q);
+        T energy = x[2] * ab;
+        for (int j = 0; j < g.bins; ++j) out[j] += energy * T(back_half[j]);
+    } else {
+        std::vector<double> gauss, d_gauss;
+        backscatter_gaussian_masses(g.bins, value_of(x[3]), gauss, d_gauss);
+        for (int j = 0; j < g.bins; ++j)
+            out[j] += x[2] * linearised(gauss[j], d_gauss[j], x[3]);
+    }
+    return out;
+}
+
+}  // namespace loom::fit

@@ -1,0 +1,142 @@
+#include <array>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include <loom/core/error.h>
+#include <loom/io/fit_json.h>
+
+namespace loom::io {
+
+using nlohmann::ordered_json;
+
+namespace {
+
+ordered_json bound(double x) {
+    return std::isfinite(x) ? ordered_json(x) : ordered_json();
+}
+
+template <typename V>
+V field(const nlohmann::json& j, const char* key, const std::string& where) {
+    auto it = j.find(key);
+    if (it == j.end()) throw Error(fmt::format("missing field '{}'", key), where);
+    try {
+        return it->get<V>();
+    } catch (const nlohmann::json::exception&) {
+        throw Error(fmt::format("field '{}' has the wrong type", key), where);
+    }
+}
+
+}  // namespace
+
+ordered_json fit_to_json(const std::vector<fit::FitResult>& results,
+                         const std::vector<fit::TargetGroup>& groups,
+                         const fit::FitOptions& options, const FitRunInfo& info) {
+    ordered_json fits = ordered_json::array();
+    for (const fit::FitResult& r : results) {
+        const fit::TargetGroup& g = groups[size_t(r.group)];
+        ordered_json params = ordered_json::object(), bounds = ordered_json::object();
+        for (size_t i = 0; i < r.parameters.size(); ++i) {
+            params[r.parameters[i].name] = r.values[i];
+            bounds[r.parameters[i].name] = {bound(r.parameters[i].lo),
+                                            bound(r.parameters[i].hi)};
+        }
+        ordered_json angles = ordered_json::array();
+        for (const fit::AngleFit& a : r.angles)
+            angles.push_back({{"theta_i_deg", a.theta_i_deg},
+                              {"relative_l2", a.relative_l2},
+                              {"max_abs", a.max_abs},
+                              {"curve", a.curve}});
+        fits.push_back({{"fiber_radius",
+                         g.fiber_radius ? ordered_json(*g.fiber_radius) : ordered_json()},
+                        {"sigma_a", g.sigma_a},
+                        {"parameters", params},
+                        {"bounds", bounds},
+                        {"loss", r.loss},
+                        {"iterations", r.iterations},
+                        {"converged", r.converged},
+                        {"restart", r.restart},
+                        {"seconds", r.seconds},
+                        {"angles", angles}});
+    }
+    return {{"schema", "loom.fit/1"},
+            {"model", fit::model_name(options.model)},
+            {"mode", options.joint ? "joint" : "per-angle"},
+            {"target", info.target},
+            {"options",
+             {{"loss", "relative-l2"},
+              {"eta", options.eta},
+              {"heights", options.heights},
+              {"restarts", options.restarts},
+              {"max_iterations", options.adam.max_iterations},
+              {"seed", options.seed}}},
+            {"complete", info.complete},
+            {"seconds", info.seconds},
+            {"fits", fits}};
+}
+
+ordered_json thread_to_json(const fiber::ThreadParams<double, 3>& t,
+                            const ordered_json& source) {
+    const fiber::ScaleFactors<double>& s = t.scale;
+    ordered_json scale =
+        s.form == fiber::ScaleForm::Constant
+            ? ordered_json{{"form", "constant"}, {"lambda", s.lambda}}
+            : ordered_json{{"form", "eq5"}, {"r0a", s.r0a}, {"r0b", s.r0b},
+                           {"r0c", s.r0c},  {"r1a", s.r1a}, {"r2a", s.r2a},
+                           {"r2b", s.r2b},  {"r2c", s.r2c}};
+    return {{"schema", "loom.thread/1"},
+            {"model", "thread"},
+            {"eta", t.eta},
+            {"sigma_a", {t.sigma_a[0], t.sigma_a[1], t.sigma_a[2]}},
+            {"alpha", t.beta_m},
+            {"beta", t.beta_n},
+            {"scale", scale},
+            {"source", source}};
+}
+
+fiber::ThreadParams<double, 3> read_thread_file(const std::filesystem::path& path) {
+    const std::string where = path.string();
+    std::ifstream in(path);
+    if (!in) throw Error("cannot open the file", where);
+    nlohmann::json doc;
+    try {
+        doc = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw Error(fmt::format("not valid JSON (byte {})", e.byte), where);
+    }
+    if (!doc.is_object() || doc.value("schema", "") != "loom.thread/1")
+        throw Error("not a loom.thread/1 file (schema field)", where);
+
+    fiber::ThreadParams<double, 3> t;
+    t.eta = field<double>(doc, "eta", where);
+    auto sigma = field<std::array<double, 3>>(doc, "sigma_a", where);
+    t.sigma_a = Spectrum<double, 3>(sigma[0], sigma[1], sigma[2]);
+    t.beta_m = field<std::array<double, 3>>(doc, "alpha", where);
+    t.beta_n = field<std::array<double, 3>>(doc, "beta", where);
+    const nlohmann::json scale = field<nlohmann::json>(doc, "scale", where);
+    const std::string form = field<std::string>(scale, "form", where);
+    if (form == "constant") {
+        t.scale.form = fiber::ScaleForm::Constant;
+        t.scale.lambda = field<std::array<double, 3>>(scale, "lambda", where);
+    } else if (form == "eq5") {
+        t.scale.form = fiber::ScaleForm::Eq5;
+        t.scale.r0a = field<double>(scale, "r0a", where);
+        t.scale.r0b = field<double>(scale, "r0b", where);
+        t.scale.r0c = field<double>(scale, "r0c", where);
+        t.scale.r1a = field<double>(scale, "r1a", where);
+        t.scale.r2a = field<double>(scale, "r2a", where);
+        t.scale.r2b = field<double>(scale, "r2b", where);
+        t.scale.r2c = field<double>(scale, "r2c", where);
+    } else {
+        throw Error(fmt::format("scale form '{}' is neither 'constant' nor 'eq5'", form),
+                    where);
+    }
+    try {
+        fiber::ThreadBcsdf<double, 3> check(t);
+    } catch (const Error& e) {
+        throw Error(e.message(), where);
+    }
+    return t;
+}
+
+}  // namespace loom::io
