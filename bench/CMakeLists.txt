@@ -1,3 +1,3 @@
-add_executable(loom_bench chiang_bench.cpp sim2d_bench.cpp)
-target_link_libraries(loom_bench PRIVATE loom_fiber loom_sim2d benchmark::benchmark_main
+add_executable(loom_bench chiang_bench.cpp fit_bench.cpp sim2d_bench.cpp)
+target_link_libraries(loom_bench PRIVATE loom_fiber loom_fit loom_sim2d benchmark::benchmark_main
     loom_warnings)

@@ -49,7 +49,14 @@ TEST(Fitter, RecoversThreadParametersFromItsOwnCurve) {
     TargetGroup group;
     group.sigma_a_guess = 0.2;
     group.angles = model_targets(ModelKind::Thread, false, {25}, truth);
-    std::vector<FitResult> r = fit_groups({group}, options(ModelKind::Thread, false));
+    // lambda_1,2 and sigma_a trade off along a shallow valley (T_r varies little over h):
+    // run Adam to a tight plateau.
+    FitOptions o = options(ModelKind::Thread, false);
+    o.adam.tolerance = 1e-9;
+    o.adam.patience = 300;
+    o.adam.lr_reductions = 4;
+    o.adam.max_iterations = 40000;
+    std::vector<FitResult> r = fit_groups({group}, o);
     ASSERT_EQ(r.size(), 1u);
     EXPECT_LT(r[0].angles[0].relative_l2, 2e-3);
     for (size_t i = 0; i < truth.size(); ++i)

@@ -67,9 +67,12 @@ AzimuthalModel::AzimuthalModel(ModelKind kind, bool joint,
 
     switch (kind) {
         case ModelKind::Thread: {
-            double l0 = at_least(0.3 * back, 1e-3);
+            // Each lobe in its single-fiber role: a narrow R and TRT (whose h average
+            // still spreads over the back half-plane, TRT with its caustic), a wide TT
+            // for the forward peak.
+            double l0 = at_least(0.8 * back, 1e-3);
             double l1 = at_least(forward / transmittance, 1e-3);
-            double l2 = at_least(0.7 * back / transmittance, 1e-3);
+            double l2 = at_least(0.2 * back / transmittance, 1e-3);
             if (joint) {
                 m_parameters = {{"r0a", 0, -Infinity, Infinity, 0.02},
                                 {"r0b", 0, -Infinity, Infinity, 0.02},
@@ -83,9 +86,9 @@ AzimuthalModel::AzimuthalModel(ModelKind kind, bool joint,
                                 {"lambda_1", l1, 0, Infinity, 0.05},
                                 {"lambda_2", l2, 0, Infinity, 0.05}};
             }
-            m_parameters.push_back(beta("beta_0", 0.6));
-            m_parameters.push_back(beta("beta_1", 0.5));
-            m_parameters.push_back(beta("beta_2", 0.6));
+            m_parameters.push_back(beta("beta_0", 0.2));
+            m_parameters.push_back(beta("beta_1", 0.6));
+            m_parameters.push_back(beta("beta_2", 0.1));
             m_parameters.push_back(sigma_spec);
             break;
         }
