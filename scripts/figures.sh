@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the documentation figures from fresh `loom` runs.
 #
-#   scripts/figures.sh sim2d [--quick]
+#   scripts/figures.sh sim2d|fit [--quick]
 #
 # sim2d: runs `loom sim2d` for the single circle and for random fiber packings (data in
 # out/figures/), then plots docs/figures/sim2d_fig{3,4,5}.png (Figs. 3-5 of the Xia et al.
@@ -14,7 +14,7 @@
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage="usage: scripts/figures.sh sim2d [--quick]"
+usage="usage: scripts/figures.sh sim2d|fit [--quick]"
 
 build_dir="$(realpath -m "${BUILD_DIR:-$root/build}")"
 loom="$build_dir/loom"
@@ -48,15 +48,61 @@ sim2d() {
     "${plot[@]}" fig5 docs/figures/sim2d_fig5.png "$single" "$random"
 }
 
+fit() {
+    local configs=${SIM2D_CONFIGS:-500} rays=1000000
+    if [[ "${1:-}" == "--quick" ]]; then
+        configs=$((configs / 50))
+        rays=$((rays / 10))
+    fi
+    [[ -x "$loom" ]] || { echo "figures: error: $loom not found (build Loom first)" >&2; exit 2; }
+    local random=out/figures/sim2d_random.json angles=out/figures/sim2d_angles.json
+    [[ -f "$random" ]] || { echo "figures: error: $random is missing (run scripts/figures.sh sim2d first)" >&2; exit 2; }
+    mkdir -p out/figures docs/figures
+    if [[ -f "$angles" ]]; then
+        echo "figures: reusing $angles (delete it to simulate again)"
+    else
+        echo "figures: writing $angles"
+        "$loom" sim2d --fibers random --thread-radius 10 --fiber-radius 1 --gap 0.05 \
+            --attempts 20000 --configs "$configs" --rays "$rays" \
+            --sigma-a 0,0.02,0.05,0.1,0.2,0.5 --theta-i 0,10,20,30,40,50,60,70,80 \
+            --bins 360 --seed 2 --out "$angles"
+    fi
+
+    local model tables=()
+    for model in thread zhu zhu-improved; do
+        echo "figures: fitting $model"
+        "$loom" fit --target "$random" --fiber-radius 0.5,1,2,4 --model "$model" \
+            --out "out/figures/fit_sweep_$model.json"
+        "$loom" fit --target "$angles" --model "$model" --out "out/figures/fit_angles_$model.json"
+        "$loom" fit --target "$angles" --model "$model" --joint \
+            --out "out/figures/fit_joint_$model.json"
+        tables+=("out/figures/fit_sweep_$model.json" "out/figures/fit_angles_$model.json"
+            "out/figures/fit_joint_$model.json")
+    done
+
+    local plot=("$python" scripts/plot/fit.py)
+    echo "figures: writing docs/figures/fit_fig6.png"
+    "${plot[@]}" fig6 docs/figures/fit_fig6.png out/figures/fit_angles_thread.json \
+        out/figures/fit_joint_thread.json --sigma-a 0.05
+    echo "figures: writing docs/figures/fit_fig7.png"
+    "${plot[@]}" fig7 docs/figures/fit_fig7.png out/figures/fit_sweep_thread.json
+    echo "figures: writing docs/figures/fit_fig8.png"
+    "${plot[@]}" fig8 docs/figures/fit_fig8.png out/figures/fit_angles_{thread,zhu,zhu-improved}.json \
+        out/figures/fit_joint_{thread,zhu,zhu-improved}.json --sigma-a 0.05
+    echo "figures: writing docs/fit_errors.md"
+    "${plot[@]}" table docs/fit_errors.md "${tables[@]}" >/dev/null
+}
+
 cd "$root"
 case "${1:-}" in
-    sim2d)
+    sim2d | fit)
+        kind="$1"
         shift
         if (($# > 1)) || [[ $# -eq 1 && "$1" != "--quick" ]]; then
             echo "$usage" >&2
             exit 2
         fi
-        sim2d "$@"
+        "$kind" "$@"
         ;;
     *)
         echo "$usage" >&2

@@ -12,6 +12,7 @@
 #include <loom/core/rng.h>
 #include <loom/core/timer.h>
 #include <loom/fiber/furnace.h>
+#include <loom/io/fit_json.h>
 
 #include "arguments.h"
 #include "commands.h"
@@ -27,7 +28,7 @@ struct FurnaceArgs {
     std::uint64_t samples = 1 << 20, seed = 0;
     std::string estimator = "sampled";
     bool sweep = false;
-    std::string out;
+    std::string out, thread;  ///< thread: a loom.thread/1 file instead of a Chiang fiber
 };
 
 fiber::ChiangParams<Float, 3> chiang_params(const FurnaceArgs& a, double beta_m,
@@ -84,18 +85,59 @@ void emit(const nlohmann::ordered_json& j, const std::string& out) {
 
 /// One model, one theta_o: the JSON object {"albedo": [r,g,b], "stderr": [r,g,b], ...}.
 void run_single(const FurnaceArgs& a) {
-    auto params = chiang_params(a, a.beta_m, a.beta_n);
-    fiber::Bcsdf model = fiber::ChiangBcsdf<Float, 3>(params);
+    nlohmann::ordered_json params;
+    fiber::Bcsdf model = fiber::ChiangBcsdf<Float, 3>(fiber::ChiangParams<Float, 3>{});
+    if (a.thread.empty()) {
+        auto p = chiang_params(a, a.beta_m, a.beta_n);
+        model = fiber::ChiangBcsdf<Float, 3>(p);
+        params = params_json(p);
+    } else {
+        model = fiber::ThreadBcsdf<Float, 3>(
+            fiber::cast_params<Float>(io::read_thread_file(a.thread)));
+        params = {{"model", "thread"}, {"file", a.thread}};
+    }
     fiber::FurnaceResult r = fiber::directional_albedo(model, furnace_options(a));
     emit({{"schema", "loom.furnace/1"},
           {"albedo", to_json(r.albedo)},
           {"stderr", to_json(r.std_error)},
-          {"params", params_json(params)},
+          {"params", params},
           {"theta_o_deg", a.theta_o},
           {"estimator", a.estimator},
           {"samples", a.samples},
           {"seed", a.seed}},
          a.out);
+}
+
+/// The energy test of a fitted thread (the supplement's Fig. 9 in numbers): its albedo
+/// against theta_o with both estimators. With sigma_a = 0 it must not exceed 1.
+void run_thread_sweep(const FurnaceArgs& a) {
+    const fiber::ThreadParams<Float, 3> params =
+        fiber::cast_params<Float>(io::read_thread_file(a.thread));
+    const fiber::Bcsdf model = fiber::ThreadBcsdf<Float, 3>(params);
+    const std::vector<double> thetas = {0, 15, 30, 45, 60, 75, 85, 89};
+    Timer timer;
+    std::printf(
+        "Loom furnace report: thread %s, sigma_a (%g, %g, %g), %llu samples per "
+        "angle, seed %llu.\nDirectional albedo (mean over channels) averaged over "
+        "the thread width h.\n\n%10s %22s %22s\n",
+        a.thread.c_str(), params.sigma_a[0], params.sigma_a[1], params.sigma_a[2],
+        static_cast<unsigned long long>(a.samples),
+        static_cast<unsigned long long>(a.seed), "theta_o", "sampled", "uniform");
+    double worst = 0;
+    for (std::size_t i = 0; i < thetas.size(); ++i) {
+        fiber::FurnaceOptions o = furnace_options(a);
+        o.theta_o_deg = thetas[i];
+        o.seed = Rng::splitmix64(a.seed) + i;
+        o.estimator = fiber::FurnaceEstimator::Sampled;
+        fiber::FurnaceResult rs = fiber::directional_albedo(model, o);
+        o.estimator = fiber::FurnaceEstimator::Uniform;
+        fiber::FurnaceResult ru = fiber::directional_albedo(model, o);
+        worst = std::max(worst, double(rs.albedo.average() - 4 * rs.std_error.average()));
+        std::printf("%10g %14.4f+-%.4f %14.4f+-%.4f\n", thetas[i], rs.albedo.average(),
+                    rs.std_error.average(), ru.albedo.average(), ru.std_error.average());
+    }
+    std::printf("\nLargest albedo - 4 standard errors: %.4f (%.1f s). Energy: %s.\n",
+                worst, timer.seconds(), worst <= 1 ? "conserved" : "GAINED");
 }
 
 /// The beta_m x beta_n sweep of pbrt's furnace tests with both estimators, as two tables
@@ -207,8 +249,14 @@ void add_furnace_command(CLI::App& app) {
     cmd->add_flag("--sweep", args->sweep,
                   "Report the beta_m x beta_n sweep with both estimators as a table");
     cmd->add_option("--out", args->out, "Write the JSON here instead of standard output");
+    cmd->add_option(
+        "--thread", args->thread,
+        "A fitted thread (loom.thread/1) instead of a Chiang fiber; with --sweep, "
+        "its albedo against theta_o");
     cmd->callback([args] {
-        if (args->sweep)
+        if (args->sweep && !args->thread.empty())
+            run_thread_sweep(*args);
+        else if (args->sweep)
             run_sweep(*args);
         else
             run_single(*args);

@@ -147,4 +147,21 @@ TEST(FiberFrame, Sim2dMappingLandmarksAndInverse) {
         EXPECT_NEAR(bcsdf_dphi_to_sim2d_phi(sim2d_phi_to_bcsdf_dphi(phi)), phi, 1e-12);
 }
 
+// Every point of sim2d bin k maps into the models' bin [j w, (j+1) w] (mod 2 pi).
+TEST(FiberFrame, Sim2dBinsMapOntoModelBins) {
+    for (int bins : {4, 7, 90, 360}) {
+        const double w = 2 * Pi / bins;
+        for (int k = 0; k < bins; ++k) {
+            int j = sim2d_bin_to_dphi_bin(k, bins);
+            EXPECT_EQ(sim2d_bin_to_dphi_bin(j, bins), k);
+            for (double t : {0.01, 0.5, 0.99}) {
+                double dphi = sim2d_phi_to_bcsdf_dphi(-Pi + (k + t) * w);
+                if (dphi < 0) dphi += 2 * Pi;
+                EXPECT_GE(dphi, j * w - 1e-12) << bins << " " << k;
+                EXPECT_LE(dphi, (j + 1) * w + 1e-12) << bins << " " << k;
+            }
+        }
+    }
+}
+
 }  // namespace loom::fiber

@@ -167,22 +167,7 @@ TEST(Fitter, ModelFittedToTheNonAbsorbingSimulationConservesEnergy) {
                 }
                 EXPECT_NEAR(model, target, 0.02 * target) << "joint " << joint;
             }
-            fiber::ThreadParams<Float, 3> tp;
-            tp.eta = Float(f.thread->eta);
-            tp.sigma_a = RGB(Float(f.thread->sigma_a[0]));
-            tp.beta_n = {Float(f.thread->beta_n[0]), Float(f.thread->beta_n[1]),
-                         Float(f.thread->beta_n[2])};
-            tp.scale.form = f.thread->scale.form;
-            tp.scale.lambda = {Float(f.thread->scale.lambda[0]),
-                               Float(f.thread->scale.lambda[1]),
-                               Float(f.thread->scale.lambda[2])};
-            tp.scale.r0a = Float(f.thread->scale.r0a),
-            tp.scale.r0b = Float(f.thread->scale.r0b);
-            tp.scale.r0c = Float(f.thread->scale.r0c),
-            tp.scale.r1a = Float(f.thread->scale.r1a);
-            tp.scale.r2a = Float(f.thread->scale.r2a),
-            tp.scale.r2b = Float(f.thread->scale.r2b);
-            tp.scale.r2c = Float(f.thread->scale.r2c);
+            fiber::ThreadParams<Float, 3> tp = fiber::cast_params<Float>(*f.thread);
             fiber::Bcsdf model = fiber::ThreadBcsdf<Float, 3>(tp);
             for (double theta : {0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 85.0}) {
                 fiber::FurnaceOptions fo;

@@ -102,6 +102,13 @@ T sim2d_phi_to_bcsdf_dphi(T phi_s) {
     return wrap_angle(T(Pi) - phi_s);
 }
 
+/// \brief Histogram bins under the same map: sim2d's bin k of N, phi_s in [-pi + k w, -pi
+/// + (k+1) w) with w = 2 pi / N, is dphi in (pi - (k+1) w, pi - k w], i.e. the models'
+/// bin [j w, (j+1) w] (dphi modulo 2 pi) with j = N - 1 - k. The map is its own inverse.
+inline int sim2d_bin_to_dphi_bin(int k, int bins) {
+    return bins - 1 - k;
+}
+
 /// The models' relative azimuth phi_i - phi_o -> sim2d exit azimuth phi_s.
 template <typename T>
 T bcsdf_dphi_to_sim2d_phi(T dphi) {

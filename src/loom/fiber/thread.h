@@ -59,6 +59,26 @@ struct ThreadParams {
     ScaleFactors<T> scale;
 };
 
+/// The same thread in another scalar type (the fits run in double, renderers in Float).
+template <typename U, typename T, int N>
+ThreadParams<U, N> cast_params(const ThreadParams<T, N>& t) {
+    ThreadParams<U, N> u;
+    u.eta = U(t.eta);
+    for (int i = 0; i < N; ++i) u.sigma_a[i] = U(t.sigma_a[i]);
+    for (int p = 0; p < 3; ++p) {
+        u.beta_m[p] = U(t.beta_m[p]);
+        u.beta_n[p] = U(t.beta_n[p]);
+        u.scale.lambda[p] = U(t.scale.lambda[p]);
+    }
+    u.scale.form = t.scale.form;
+    u.scale.r0a = U(t.scale.r0a), u.scale.r0b = U(t.scale.r0b),
+    u.scale.r0c = U(t.scale.r0c);
+    u.scale.r1a = U(t.scale.r1a);
+    u.scale.r2a = U(t.scale.r2a), u.scale.r2b = U(t.scale.r2b),
+    u.scale.r2c = U(t.scale.r2c);
+    return u;
+}
+
 /// \brief The thread BCSDF S_t of Xia et al. (supplement eq. 4): three lobes, each a
 /// single fiber's R, TT or TRT lobe independently scaled and widened, that stand for the
 /// scattering of a whole bundle of fibers.

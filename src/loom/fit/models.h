@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <loom/fiber/fiber_frame.h>
 #include <loom/fiber/lobes.h>
 #include <loom/fiber/thread.h>
 #include <loom/fit/azimuthal_curve.h>
@@ -102,10 +103,10 @@ std::vector<T> AzimuthalModel::curve(std::span<const T> x, int angle) const {
     const AzimuthalGeometry& g = m_geometries[angle];
     std::vector<T> dphi_curve =
         m_kind == ModelKind::Thread ? thread_curve(x, g) : zhu_curve(x, g);
-    // dphi bin j is sim2d bin N - 1 - j; masses become densities per radian.
+    // Masses in dphi bins become densities per radian in sim2d bins.
     std::vector<T> out(dphi_curve.size());
-    const size_t n = out.size();
-    for (size_t j = 0; j < n; ++j) out[n - 1 - j] = dphi_curve[j] / T(g.bin_width);
+    for (int k = 0; k < g.bins; ++k)
+        out[k] = dphi_curve[fiber::sim2d_bin_to_dphi_bin(k, g.bins)] / T(g.bin_width);
     return out;
 }
 
