@@ -43,7 +43,8 @@ loom_test_suite(sim2d_slow_tests LABEL slow
     LIBS loom_sim2d)
 
 loom_test_suite(io_tests LABEL fast
-    SOURCES io/circles_file_test.cpp io/sim2d_json_test.cpp
+    SOURCES io/circles_file_test.cpp io/fit_json_test.cpp io/sim2d_json_test.cpp
+            io/sim2d_read_test.cpp
     LIBS loom_io)
 
 loom_test_suite(app_tests LABEL fast

@@ -97,13 +97,15 @@ void run(FitArgs& a) {
     for (const fit::TargetGroup& g : groups) n_fits += a.joint ? 1 : g.angles.size();
     const bool writes_thread = options.model == fit::ModelKind::Thread
                                && (!a.thread_out.empty() || !a.out.empty());
-    if (!a.thread_out.empty())
-        require(
-            options.model == fit::ModelKind::Thread && n_fits == 1,
-            fmt::format("a loom.thread/1 file holds one thread, and this run makes {} "
-                        "{} fits; select one with --fiber-radius, --sigma-a, --theta-i",
-                        n_fits, fit::model_name(options.model)),
-            "--thread-out");
+    if (!a.thread_out.empty()) {
+        require(options.model == fit::ModelKind::Thread,
+                "only --model thread makes a thread BCSDF", "--thread-out");
+        require(n_fits == 1,
+                fmt::format("a loom.thread/1 file holds one thread and this run makes {} "
+                            "fits; select one with --fiber-radius, --sigma-a, --theta-i",
+                            n_fits),
+                "--thread-out");
+    }
     spdlog::info("fitting the {} model to {} target{} of {} ({} fit{}, {})",
                  fit::model_name(options.model), n_fits, n_fits == 1 ? "" : "s", a.target,
                  n_fits, n_fits == 1 ? "" : "s",
@@ -179,6 +181,7 @@ void add_fit_command(CLI::App& app) {
         "Fit the thread BCSDF (or a Zhu baseline) to sim2d distributions with Adam");
     cmd->add_option("--target", a->target, "A loom.sim2d/1 file")->required();
     cmd->add_option("--model", a->model, "thread, zhu or zhu-improved")
+        ->check(CLI::IsMember({"thread", "zhu", "zhu-improved"}))
         ->capture_default_str();
     cmd->add_flag("--joint", a->joint,
                   "One fit per (fiber radius, sigma_a) over all its theta_i (thread: "

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -146,4 +147,173 @@ TEST(Cli, OutWritesTheJsonFile) {
     auto j = nlohmann::json::parse(in);
     EXPECT_EQ(j["samples"], 1000);
     std::filesystem::remove(path);
+}
+
+// loom fit, on a small random-packing target made once by loom sim2d.
+class CliFit : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        dir() = std::filesystem::temp_directory_path()
+                / ("loom_cli_fit_" + std::to_string(::getpid()));
+        std::filesystem::remove_all(dir());
+        std::filesystem::create_directories(dir());
+        CliRun r =
+            run("sim2d --fibers random --fiber-radius 2 --configs 2 --rays 20000 "
+                "--sigma-a 0,0.1 --theta-i 0,30 --bins 72 -q --out "
+                + path("T.json"));
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+    static void TearDownTestSuite() { std::filesystem::remove_all(dir()); }
+
+    static std::filesystem::path& dir() {
+        static std::filesystem::path d;
+        return d;
+    }
+    static std::string path(const std::string& name) { return (dir() / name).string(); }
+    static nlohmann::ordered_json read_json(const std::string& name) {
+        std::ifstream in(path(name));
+        EXPECT_TRUE(in) << "no " << name;
+        return in ? nlohmann::ordered_json::parse(in) : nlohmann::ordered_json();
+    }
+    static bool exists(const std::string& name) {
+        return std::filesystem::exists(dir() / name);
+    }
+    /// `loom fit` on the target, plus \p args.
+    static CliRun bare_fit(const std::string& args) {
+        return run("fit --target " + path("T.json") + " -q " + args);
+    }
+    /// `loom fit` on the target with the quick settings, plus \p args.
+    static CliRun fit(const std::string& args) {
+        return bare_fit("--iterations 300 --heights 100 --restarts 2 " + args);
+    }
+};
+
+TEST_F(CliFit, OneFitWritesTheFitAndTheDefaultThreadFile) {
+    CliRun r = fit("--sigma-a 0 --theta-i 0 --out " + path("F.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out, "");  // the JSON went to --out
+    auto j = read_json("F.json");
+    EXPECT_EQ(j["schema"], "loom.fit/1");
+    EXPECT_EQ(j["model"], "thread");
+    EXPECT_EQ(j["mode"], "per-angle");
+    EXPECT_EQ(j["target"], path("T.json"));
+    EXPECT_EQ(j["complete"], true);
+    EXPECT_EQ(j["options"]["heights"], 100);
+    EXPECT_EQ(j["options"]["max_iterations"], 300);
+    EXPECT_EQ(j["options"]["restarts"], 2);
+    ASSERT_EQ(j["fits"].size(), 1u);
+    const auto& f = j["fits"][0];
+    EXPECT_EQ(f["fiber_radius"], 2.0);
+    EXPECT_EQ(f["sigma_a"], 0.0);
+    ASSERT_EQ(f["angles"].size(), 1u);
+    EXPECT_EQ(f["angles"][0]["theta_i_deg"], 0.0);
+    EXPECT_EQ(f["angles"][0]["curve"].size(), 72u);
+    EXPECT_LE(f["iterations"].get<int>(), 300);
+    EXPECT_TRUE(f["parameters"].contains("lambda_1"));
+
+    // OUT's stem + .thread.json: the fitted thread, with the fit's values.
+    auto t = read_json("F.thread.json");
+    EXPECT_EQ(t["schema"], "loom.thread/1");
+    EXPECT_EQ(t["scale"]["form"], "constant");
+    EXPECT_EQ(t["scale"]["lambda"][1], f["parameters"]["lambda_1"]);
+    EXPECT_EQ(t["beta"][2], f["parameters"]["beta_2"]);
+    EXPECT_EQ(t["sigma_a"][0], f["parameters"]["sigma_a"]);
+    EXPECT_EQ(t["source"]["fit"], path("F.json"));
+    EXPECT_EQ(t["source"]["target"], path("T.json"));
+
+    // --thread-out puts it elsewhere; without --out the fit goes to stdout.
+    r = fit("--sigma-a 0.1 --theta-i 30 --thread-out " + path("custom.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto out = nlohmann::json::parse(r.out);
+    EXPECT_EQ(out["schema"], "loom.fit/1");
+    ASSERT_EQ(out["fits"].size(), 1u);
+    EXPECT_EQ(out["fits"][0]["sigma_a"], 0.1);
+    EXPECT_EQ(read_json("custom.json")["schema"], "loom.thread/1");
+}
+
+TEST_F(CliFit, JointFitsBothAnglesWithOneParameterVector) {
+    CliRun r = fit("--sigma-a 0 --joint --out " + path("J.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto j = read_json("J.json");
+    EXPECT_EQ(j["mode"], "joint");
+    ASSERT_EQ(j["fits"].size(), 1u);
+    const auto& f = j["fits"][0];
+    ASSERT_EQ(f["angles"].size(), 2u);
+    EXPECT_EQ(f["angles"][0]["theta_i_deg"], 0.0);
+    EXPECT_EQ(f["angles"][1]["theta_i_deg"], 30.0);
+    EXPECT_TRUE(f["parameters"].contains("r2b"));  // lambda_p from eq. 5
+    EXPECT_FALSE(f["parameters"].contains("lambda_0"));
+    auto t = read_json("J.thread.json");
+    EXPECT_EQ(t["scale"]["form"], "eq5");
+    EXPECT_EQ(t["source"]["mode"], "joint");
+}
+
+TEST_F(CliFit, ZhuModelsWriteNoThreadFile) {
+    for (std::string model : {"zhu", "zhu-improved"}) {
+        SCOPED_TRACE(model);
+        const std::string name = "Z-" + model;
+        CliRun r = fit("--sigma-a 0.1 --theta-i 30 --model " + model + " --out "
+                       + path(name + ".json"));
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        auto j = read_json(name + ".json");
+        EXPECT_EQ(j["schema"], "loom.fit/1");
+        EXPECT_EQ(j["model"], model);
+        ASSERT_EQ(j["fits"].size(), 1u);
+        EXPECT_TRUE(j["fits"][0]["parameters"].contains("beta"));
+        EXPECT_FALSE(exists(name + ".thread.json"));
+    }
+}
+
+TEST_F(CliFit, BadInputsGiveOneLineAndExitCode2) {
+    expect_one_line_error(run("fit --target " + path("none.json")), path("none.json"));
+    {
+        std::ofstream(path("text.json")) << "not json\n";
+        CliRun r = run("fit --target " + path("text.json"));
+        expect_one_line_error(r, "not valid JSON");
+        expect_one_line_error(r, path("text.json"));
+    }
+    expect_one_line_error(fit("--model marschner"), "marschner");
+    expect_one_line_error(fit("--sigma-a 7"), "no result of the target matches");
+    expect_one_line_error(fit("--thread-out " + path("X.json")), "--thread-out");
+    EXPECT_FALSE(exists("X.json"));
+    expect_one_line_error(
+        fit("--model zhu --sigma-a 0 --theta-i 0 --thread-out " + path("X.json")),
+        "--thread-out");
+    // Out of range: caught before any fit runs, with nothing written.
+    expect_one_line_error(bare_fit("--restarts 0 --out " + path("E.json")),
+                          "restarts = 0");
+    expect_one_line_error(bare_fit("--iterations 0 --out " + path("E.json")),
+                          "iterations = 0");
+    expect_one_line_error(bare_fit("--heights 7 --out " + path("E.json")),
+                          "7 offsets: need an even count");
+    expect_one_line_error(fit("--sigma-a 0,x"), "--sigma-a");
+    expect_one_line_error(bare_fit("--restarts many"), "--restarts");
+    expect_one_line_error(run("fit --sigma-a 0"), "command line");  // no --target
+    EXPECT_FALSE(exists("E.json"));  // nothing written on error
+}
+
+TEST_F(CliFit, SameResultsAtAnyThreadCount) {
+    // Every target, per angle: 4 fits, 8 restarts spread over the threads.
+    const std::string args = "--seed 5 --out ";
+    CliRun one = fit(args + path("D1.json") + " --threads 1"),
+           two = fit(args + path("D2.json") + " --threads 2");
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    ASSERT_EQ(two.exit_code, 0) << two.err;
+    auto a = read_json("D1.json"), b = read_json("D2.json");
+    ASSERT_EQ(a["fits"].size(), 4u);
+    // Wall times differ; nothing else may.
+    std::function<void(nlohmann::ordered_json&)> drop_seconds =
+        [&](nlohmann::ordered_json& j) {
+            if (j.is_object()) j.erase("seconds");
+            if (j.is_structured())
+                for (auto& child : j) drop_seconds(child);
+        };
+    EXPECT_TRUE(a["fits"][0].contains("seconds"));
+    drop_seconds(a);
+    drop_seconds(b);
+    EXPECT_FALSE(a.contains("seconds"));
+    EXPECT_FALSE(a["fits"][0].contains("seconds"));
+    EXPECT_EQ(a["fits"], b["fits"]);
+    EXPECT_EQ(a, b);
+    EXPECT_FALSE(exists("D1.thread.json"));  // several fits: no default thread file
 }

@@ -1,4 +1,5 @@
 #include <array>
+#include <cmath>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -25,6 +26,15 @@ V field(const nlohmann::json& j, const char* key, const std::string& where) {
     } catch (const nlohmann::json::exception&) {
         throw Error(fmt::format("field '{}' has the wrong type", key), where);
     }
+}
+
+/// One value per lobe or channel: exactly three numbers.
+std::array<double, 3> triple(const nlohmann::json& j, const char* key,
+                             const std::string& where) {
+    const nlohmann::json v = field<nlohmann::json>(j, key, where);
+    if (!v.is_array() || v.size() != 3)
+        throw Error(fmt::format("field '{}' must hold 3 numbers", key), where);
+    return field<std::array<double, 3>>(j, key, where);
 }
 
 }  // namespace
@@ -103,21 +113,23 @@ fiber::ThreadParams<double, 3> read_thread_file(const std::filesystem::path& pat
         doc = nlohmann::json::parse(in);
     } catch (const nlohmann::json::parse_error& e) {
         throw Error(fmt::format("not valid JSON (byte {})", e.byte), where);
+    } catch (const nlohmann::json::out_of_range&) {
+        throw Error("not valid JSON (a number overflows a double)", where);
     }
-    if (!doc.is_object() || doc.value("schema", "") != "loom.thread/1")
+    if (!doc.is_object() || doc.value("schema", nlohmann::json()) != "loom.thread/1")
         throw Error("not a loom.thread/1 file (schema field)", where);
 
     fiber::ThreadParams<double, 3> t;
     t.eta = field<double>(doc, "eta", where);
-    auto sigma = field<std::array<double, 3>>(doc, "sigma_a", where);
+    auto sigma = triple(doc, "sigma_a", where);
     t.sigma_a = Spectrum<double, 3>(sigma[0], sigma[1], sigma[2]);
-    t.beta_m = field<std::array<double, 3>>(doc, "alpha", where);
-    t.beta_n = field<std::array<double, 3>>(doc, "beta", where);
+    t.beta_m = triple(doc, "alpha", where);
+    t.beta_n = triple(doc, "beta", where);
     const nlohmann::json scale = field<nlohmann::json>(doc, "scale", where);
     const std::string form = field<std::string>(scale, "form", where);
     if (form == "constant") {
         t.scale.form = fiber::ScaleForm::Constant;
-        t.scale.lambda = field<std::array<double, 3>>(scale, "lambda", where);
+        t.scale.lambda = triple(scale, "lambda", where);
     } else if (form == "eq5") {
         t.scale.form = fiber::ScaleForm::Eq5;
         t.scale.r0a = field<double>(scale, "r0a", where);

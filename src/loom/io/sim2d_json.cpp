@@ -76,6 +76,13 @@ V field(const nlohmann::json& j, const char* key, const std::string& where) {
     }
 }
 
+/// An optional field: \p fallback when absent, else it must have the right type.
+template <typename V>
+V optional_field(const nlohmann::json& j, const char* key, V fallback,
+                 const std::string& where) {
+    return j.contains(key) ? field<V>(j, key, where) : fallback;
+}
+
 }  // namespace
 
 Sim2dFile read_sim2d_file(const std::filesystem::path& path) {
@@ -87,8 +94,10 @@ Sim2dFile read_sim2d_file(const std::filesystem::path& path) {
         doc = nlohmann::json::parse(in);
     } catch (const nlohmann::json::parse_error& e) {
         throw Error(fmt::format("not valid JSON (byte {})", e.byte), where);
+    } catch (const nlohmann::json::out_of_range&) {
+        throw Error("not valid JSON (a number overflows a double)", where);
     }
-    if (!doc.is_object() || doc.value("schema", "") != "loom.sim2d/1")
+    if (!doc.is_object() || doc.value("schema", nlohmann::json()) != "loom.sim2d/1")
         throw Error("not a loom.sim2d/1 file (schema field)", where);
 
     Sim2dFile file;
@@ -114,18 +123,27 @@ Sim2dFile read_sim2d_file(const std::filesystem::path& path) {
         r.theta_i_deg = field<double>(j, "theta_i_deg", at);
         r.sigma_a = field<double>(j, "sigma_a", at);
         r.intensity = field<std::vector<double>>(j, "intensity", at);
-        r.unscattered = j.value("unscattered", 0.0);
-        r.absorbed = j.value("absorbed", 0.0);
-        r.lost = j.value("lost", 0.0);
-        r.mean_fibers = j.value("mean_fibers", 0.0);
-        r.packing_fraction = j.value("packing_fraction", 0.0);
-        r.rays = j.value("rays", 0LL);
+        r.unscattered = optional_field(j, "unscattered", 0.0, at);
+        r.absorbed = optional_field(j, "absorbed", 0.0, at);
+        r.lost = optional_field(j, "lost", 0.0, at);
+        r.mean_fibers = optional_field(j, "mean_fibers", 0.0, at);
+        r.packing_fraction = optional_field(j, "packing_fraction", 0.0, at);
+        r.rays = optional_field(j, "rays", 0LL, at);
+        if (r.fiber_radius && !(*r.fiber_radius > 0 && std::isfinite(*r.fiber_radius)))
+            throw Error("fiber_radius must be positive", at);
+        if (!(std::abs(r.theta_i_deg) < 90))
+            throw Error(
+                fmt::format("theta_i_deg = {} is outside (-90, 90)", r.theta_i_deg), at);
+        if (!(r.sigma_a >= 0 && std::isfinite(r.sigma_a)))
+            throw Error(fmt::format("sigma_a = {} is negative or not finite", r.sigma_a),
+                        at);
         if (int(r.intensity.size()) != file.bins)
             throw Error(fmt::format("{} intensity bins, the file says {}",
                                     r.intensity.size(), file.bins),
                         at);
         for (double v : r.intensity)
-            if (!std::isfinite(v)) throw Error("non-finite intensity", at);
+            if (!(std::isfinite(v) && v >= 0))
+                throw Error("negative or non-finite intensity", at);
         file.results.push_back(std::move(r));
     }
     return file;
