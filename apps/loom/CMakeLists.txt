@@ -3,6 +3,7 @@ add_executable(loom
                    commands.h
     fit_command.cpp
     furnace_command.cpp
+    json_output.cpp  json_output.h
     main.cpp
     plotting.cpp   plotting.h
     sim2d_command.cpp

@@ -3,14 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
@@ -21,6 +19,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "json_output.h"
 #include "plotting.h"
 
 namespace loom::app {
@@ -130,17 +129,7 @@ void run(FitArgs& a) {
 
     io::FitRunInfo info{a.target, timer.seconds(), complete};
     std::string text = io::fit_to_json(results, groups, options, info).dump() + "\n";
-    std::string json_path = a.out;
-    if (!a.out.empty()) {
-        write_file_atomic(a.out, text);
-    } else if (a.plot.empty()) {
-        std::fputs(text.c_str(), stdout);
-    } else {
-        json_path = (std::filesystem::temp_directory_path()
-                     / fmt::format("loom-fit-{}.json", ::getpid()))
-                        .string();
-        write_file_atomic(json_path, text);
-    }
+    JsonOutput json(text, a.out, !a.plot.empty(), "fit");
     if (writes_thread && results.size() == 1 && n_fits == 1) {
         const std::string path =
             a.thread_out.empty() ? out_stem(a.out) + ".thread.json" : a.thread_out;
@@ -165,9 +154,8 @@ void run(FitArgs& a) {
     if (!a.plot.empty() && !results.empty())
         run_plot_script(
             "fit.py",
-            fmt::format("curves {} {}", shell_quote(a.plot), shell_quote(json_path)),
+            fmt::format("curves {} {}", shell_quote(a.plot), shell_quote(json.path())),
             "--plot " + a.plot);
-    if (a.out.empty() && !a.plot.empty()) std::filesystem::remove(json_path);
     if (!complete) throw Interrupted{};
 }
 

@@ -1,14 +1,10 @@
 // loom sim2d: light through the cross-section of a thread (supplement sec. 1.2).
 
-#include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
-#include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
 #include <loom/core/timer.h>
@@ -17,6 +13,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "json_output.h"
 #include "plotting.h"
 
 namespace loom::app {
@@ -86,22 +83,11 @@ void run(Sim2dArgs& a) {
             r.sigma_a, r.scattered, r.unscattered, r.absorbed, r.lost, r.rays);
     spdlog::info("{} results in {:.1f} s", run.results.size(), timer.seconds());
 
-    std::string json_path = a.out;
-    if (!a.out.empty()) {
-        write_file_atomic(a.out, text);
-    } else if (a.plot.empty()) {
-        std::fputs(text.c_str(), stdout);
-    } else {
-        json_path = (std::filesystem::temp_directory_path()
-                     / fmt::format("loom-sim2d-{}.json", ::getpid()))
-                        .string();
-        write_file_atomic(json_path, text);
-    }
+    JsonOutput json(text, a.out, !a.plot.empty(), "sim2d");
     if (!run.complete)
         spdlog::warn("interrupted: wrote the {} results that finished{}",
                      run.results.size(), a.out.empty() ? "" : " to " + a.out);
-    if (!a.plot.empty() && !run.results.empty()) plot(json_path, a.plot, params);
-    if (a.out.empty() && !a.plot.empty()) std::filesystem::remove(json_path);
+    if (!a.plot.empty() && !run.results.empty()) plot(json.path(), a.plot, params);
     if (!run.complete) throw Interrupted{};
 }
 

@@ -5,43 +5,23 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <loom/core/error.h>
 #include <loom/io/fit_json.h>
+
+#include "support/temp_dir.h"
 
 namespace loom::io {
 namespace {
 
 using nlohmann::ordered_json;
 
-class TempDir {
-public:
-    explicit TempDir(const std::string& name)
-        : m_path(std::filesystem::temp_directory_path()
-                 / ("loom_fit_json_" + std::to_string(::getpid()) + "_" + name)) {
-        std::filesystem::remove_all(m_path);
-        std::filesystem::create_directories(m_path);
-    }
-    ~TempDir() { std::filesystem::remove_all(m_path); }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    std::filesystem::path write(const std::string& name, const std::string& text) const {
-        std::filesystem::path p = m_path / name;
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
-
-private:
-    std::filesystem::path m_path;
-};
+using test::TempDir;
 
 std::uint64_t bits(double x) {
     return std::bit_cast<std::uint64_t>(x);
@@ -100,7 +80,7 @@ void expect_same(const fiber::ThreadParams<double, 3>& a,
 }  // namespace
 
 TEST(ThreadFile, BothScaleFormsRoundTripExactly) {
-    TempDir dir("roundtrip");
+    TempDir dir("fit_json_roundtrip");
     const ordered_json source = {{"fit", "F.json"}, {"sim_sigma_a", 0.1}};
     for (const auto& t : {constant_thread(), eq5_thread()}) {
         const bool eq5 = t.scale.form == fiber::ScaleForm::Eq5;
@@ -121,7 +101,7 @@ TEST(ThreadFile, BothScaleFormsRoundTripExactly) {
 }
 
 TEST(ThreadFile, MalformedFilesThrowErrorsThatNameTheFile) {
-    TempDir dir("malformed");
+    TempDir dir("fit_json_malformed");
     const nlohmann::json constant =
         nlohmann::json::parse(thread_to_json(constant_thread(), {}).dump());
     const nlohmann::json eq5 =
@@ -456,7 +436,7 @@ TEST(FitJson, InterruptedRunIsIncomplete) {
 }
 
 TEST(FitJson, FittedThreadsRoundTripThroughTheThreadFile) {
-    TempDir dir("fitted");
+    TempDir dir("fit_json_fitted");
     const std::vector<fit::TargetGroup> g = groups();
     for (bool joint : {false, true}) {
         SCOPED_TRACE(joint ? "joint" : "per-angle");

@@ -4,42 +4,21 @@
 #include <bit>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <loom/core/error.h>
 #include <loom/io/sim2d_json.h>
 
+#include "support/temp_dir.h"
+
 namespace loom::io {
 namespace {
 
-/// A directory of its own per test, removed with everything in it.
-class TempDir {
-public:
-    explicit TempDir(const std::string& name)
-        : m_path(std::filesystem::temp_directory_path()
-                 / ("loom_sim2d_read_" + std::to_string(::getpid()) + "_" + name)) {
-        std::filesystem::remove_all(m_path);
-        std::filesystem::create_directories(m_path);
-    }
-    ~TempDir() { std::filesystem::remove_all(m_path); }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    std::filesystem::path write(const std::string& name, const std::string& text) const {
-        std::filesystem::path p = m_path / name;
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
-
-private:
-    std::filesystem::path m_path;
-};
+using test::TempDir;
 
 std::vector<std::uint64_t> bits(const std::vector<double>& v) {
     std::vector<std::uint64_t> b;
@@ -99,7 +78,7 @@ sim2d::Sim2dParams single_params() {
 }  // namespace
 
 TEST(Sim2dRead, SingleCircleRoundTripsBitForBit) {
-    TempDir dir("single");
+    TempDir dir("sim2d_read_single");
     const sim2d::Sim2dParams p = single_params();
     const sim2d::Sim2dRun run = sim2d::simulate(p);
     ASSERT_EQ(run.results.size(), 4u);
@@ -118,7 +97,7 @@ TEST(Sim2dRead, SingleCircleRoundTripsBitForBit) {
 }
 
 TEST(Sim2dRead, RandomRunKeepsFiberRadiiAndPackingFractions) {
-    TempDir dir("random");
+    TempDir dir("sim2d_read_random");
     sim2d::Sim2dParams p;
     p.fibers = sim2d::FiberSource::Random;
     p.fiber_radii = {2, 3};
@@ -143,7 +122,7 @@ TEST(Sim2dRead, RandomRunKeepsFiberRadiiAndPackingFractions) {
 }
 
 TEST(Sim2dRead, GivenSectionTakesTheBoundaryAsThreadRadius) {
-    TempDir dir("given");
+    TempDir dir("sim2d_read_given");
     sim2d::Sim2dParams p;
     p.fibers = sim2d::FiberSource::Given;
     p.given.boundary_radius = 5;
@@ -159,7 +138,7 @@ TEST(Sim2dRead, GivenSectionTakesTheBoundaryAsThreadRadius) {
 }
 
 TEST(Sim2dRead, IncompleteRunReadsAsIncomplete) {
-    TempDir dir("incomplete");
+    TempDir dir("sim2d_read_incomplete");
     const sim2d::Sim2dParams p = single_params();
     sim2d::Sim2dRun run = sim2d::simulate(p);
     run.complete = false;
@@ -169,7 +148,7 @@ TEST(Sim2dRead, IncompleteRunReadsAsIncomplete) {
 }
 
 TEST(Sim2dRead, OptionalResultFieldsMayBeAbsent) {
-    TempDir dir("optional");
+    TempDir dir("sim2d_read_optional");
     const sim2d::Sim2dParams p = single_params();
     const sim2d::Sim2dRun run = sim2d::simulate(p);
     nlohmann::json doc = nlohmann::json::parse(sim2d_to_json(p, "single", run).dump());
@@ -187,7 +166,7 @@ TEST(Sim2dRead, OptionalResultFieldsMayBeAbsent) {
 }
 
 TEST(Sim2dRead, MalformedFilesThrowErrorsThatNameTheFile) {
-    TempDir dir("malformed");
+    TempDir dir("sim2d_read_malformed");
     const sim2d::Sim2dParams p = single_params();
     const sim2d::Sim2dRun run = sim2d::simulate(p);
     const nlohmann::json valid =

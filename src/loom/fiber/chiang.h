@@ -10,8 +10,10 @@
 
 #include <loom/core/error.h>
 #include <loom/fiber/bcsdf_sample.h>
+#include <loom/fiber/check_parameter.h>
 #include <loom/fiber/fiber_frame.h>
 #include <loom/fiber/lobes.h>
+#include <loom/fiber/outgoing_direction.h>
 #include <loom/math/fresnel.h>
 #include <loom/math/sampling.h>
 #include <loom/math/spectrum.h>
@@ -88,7 +90,6 @@ public:
     /// \return The sample, or nullopt if no lobe carries energy.
     std::optional<BcsdfSample<T, N>> sample(T h, const Vec3<T>& wo, T uc,
                                             Point2<T> u) const {
-        using std::cos, std::sin;
         Outgoing o = outgoing(h, wo);
         std::array<T, p_max + 1> lobe_pdf = lobe_probabilities(o.ap);
         // One uniform number picks the lobe, then (rescaled) the azimuth.
@@ -96,7 +97,7 @@ public:
         if (p < 0) return std::nullopt;
 
         auto [sin_theta_op, cos_theta_op] = tilted_outgoing(
-            p, o.sin_theta_o, o.cos_theta_o, m_sin_2k_alpha, m_cos_2k_alpha);
+            p, o.dir.sin_theta, o.dir.cos_theta, m_sin_2k_alpha, m_cos_2k_alpha);
         T sin_theta_i =
             m_longitudinal[p].sample_sin_theta_i(u.x, u.y, sin_theta_op, cos_theta_op);
         T cos_theta_i = safe_sqrt(T(1) - sqr(sin_theta_i));
@@ -104,11 +105,7 @@ public:
         T dphi = p < p_max
                      ? lobe_deflection(p, o.gamma_o, o.gamma_t) + m_azimuthal.sample(uc)
                      : T(2 * Pi) * uc;
-        // wi: wo's azimuthal direction rotated by dphi.
-        T cos_dphi = cos(dphi), sin_dphi = sin(dphi);
-        Vec3<T> wi(sin_theta_i,
-                   cos_theta_i * (o.cos_phi_o * cos_dphi - o.sin_phi_o * sin_dphi),
-                   cos_theta_i * (o.sin_phi_o * cos_dphi + o.cos_phi_o * sin_dphi));
+        Vec3<T> wi = o.dir.incident(sin_theta_i, cos_theta_i, dphi);
         LobeTerms mn = lobe_terms(o, sin_theta_i, cos_theta_i, dphi);
         return BcsdfSample<T, N>{weighted_sum(o.ap, mn), wi, weighted_sum(lobe_pdf, mn),
                                  p};
@@ -126,8 +123,8 @@ public:
 private:
     /// Everything that depends on (h, wo) only, shared by eval, sample and pdf.
     struct Outgoing {
-        T sin_theta_o, cos_theta_o, gamma_o, gamma_t;
-        T cos_phi_o, sin_phi_o;  ///< wo's azimuthal direction (1, 0 along the fiber)
+        OutgoingDirection<T> dir;
+        T gamma_o, gamma_t;
         Attenuation ap;
     };
 
@@ -141,38 +138,23 @@ private:
     }
 
     static void check_range(const char* name, const T& x, double lo, double hi) {
-        double v = double(value_of(x));
-        if (!(std::isfinite(v) && v >= lo && v <= hi))
-            throw Error(fmt::format("{} = {} is outside [{}, {}]", name, v, lo, hi),
-                        "chiang fiber");
+        check_parameter(name, x, lo, hi, "chiang fiber");
     }
 
     Outgoing outgoing(T h, const Vec3<T>& wo) const {
         using std::exp;
         LOOM_DCHECK(value_of(h) >= -1.0001 && value_of(h) <= 1.0001);
         h = clamp(h, -1, 1);
-        Outgoing o;
-        o.sin_theta_o = clamp(wo.x, -1, 1);
-        // Keep cos(theta_o) off zero: the Bravais index divides by it.
-        o.cos_theta_o = safe_sqrt(T(1) - sqr(o.sin_theta_o));
-        if (value_of(o.cos_theta_o) < 1e-6) o.cos_theta_o = T(1e-6);
-        T perp = safe_sqrt(T(sqr(wo.y) + sqr(wo.z)));
-        o.cos_phi_o = value_of(perp) > 0 ? T(wo.y / perp) : T(1);
-        o.sin_phi_o = value_of(perp) > 0 ? T(wo.z / perp) : T(0);
-        o.gamma_o = safe_asin(h);
-
+        Outgoing o{OutgoingDirection<T>(wo), T(0), T(0), {}};
         const T eta = m_params.eta;
-        T sin_theta_t = o.sin_theta_o / eta;
-        T cos_theta_t = safe_sqrt(T(1) - sqr(sin_theta_t));
-        T eta_p = safe_sqrt(sqr(eta) - sqr(o.sin_theta_o)) / o.cos_theta_o;
-        T sin_gamma_t = clamp(T(h / eta_p), -1, 1);
-        T cos_gamma_t = safe_sqrt(T(1) - sqr(sin_gamma_t));
-        o.gamma_t = safe_asin(sin_gamma_t);
-        Spec transmittance = exp(m_params.sigma_a * T(-2 * cos_gamma_t / cos_theta_t));
+        Chord<T> chord = single_chord(h, o.dir.sin_theta, o.dir.cos_theta, eta);
+        o.gamma_o = chord.gamma_o;
+        o.gamma_t = chord.gamma_t;
+        Spec transmittance = exp(m_params.sigma_a * T(-chord.length));
 
         // Attenuation: Fresnel at the true 3D incidence angle with the real eta.
         T cos_gamma_o = safe_sqrt(T(1) - sqr(h));
-        T f = fresnel_dielectric(T(o.cos_theta_o * cos_gamma_o), eta);
+        T f = fresnel_dielectric(T(o.dir.cos_theta * cos_gamma_o), eta);
         o.ap[0] = Spec(f);
         o.ap[1] = transmittance * sqr(T(1) - f);
         o.ap[2] = o.ap[1] * transmittance * f;
@@ -197,11 +179,8 @@ private:
     /// lobe probabilities.
     using LobeTerms = std::array<T, p_max + 1>;
     LobeTerms lobe_terms(const Outgoing& o, const Vec3<T>& wi) const {
-        using std::atan2;
         T sin_theta_i = clamp(wi.x, -1, 1);
-        // phi_i - phi_o from the projections of wo and wi (one atan2, not two).
-        T dphi = atan2(T(o.cos_phi_o * wi.z - o.sin_phi_o * wi.y),
-                       T(o.cos_phi_o * wi.y + o.sin_phi_o * wi.z));
+        T dphi = o.dir.relative_azimuth(wi);
         return lobe_terms(o, sin_theta_i, safe_sqrt(T(1) - sqr(sin_theta_i)), dphi);
     }
     LobeTerms lobe_terms(const Outgoing& o, const T& sin_theta_i, const T& cos_theta_i,
@@ -209,13 +188,13 @@ private:
         LobeTerms mn;
         for (int p = 0; p < p_max; ++p) {
             auto [sin_theta_op, cos_theta_op] = tilted_outgoing(
-                p, o.sin_theta_o, o.cos_theta_o, m_sin_2k_alpha, m_cos_2k_alpha);
+                p, o.dir.sin_theta, o.dir.cos_theta, m_sin_2k_alpha, m_cos_2k_alpha);
             mn[p] = m_longitudinal[p].eval(cos_theta_i, cos_theta_op, sin_theta_i,
                                            sin_theta_op)
                     * azimuthal_scattering(dphi, p, m_azimuthal, o.gamma_o, o.gamma_t);
         }
-        mn[p_max] = m_longitudinal[p_max].eval(cos_theta_i, o.cos_theta_o, sin_theta_i,
-                                               o.sin_theta_o)
+        mn[p_max] = m_longitudinal[p_max].eval(cos_theta_i, o.dir.cos_theta, sin_theta_i,
+                                               o.dir.sin_theta)
                     * T(Inv2Pi);
         return mn;
     }

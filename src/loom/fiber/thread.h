@@ -9,8 +9,10 @@
 
 #include <loom/core/error.h>
 #include <loom/fiber/bcsdf_sample.h>
+#include <loom/fiber/check_parameter.h>
 #include <loom/fiber/fiber_frame.h>
 #include <loom/fiber/lobes.h>
+#include <loom/fiber/outgoing_direction.h>
 #include <loom/math/sampling.h>
 #include <loom/math/spectrum.h>
 
@@ -132,21 +134,17 @@ public:
     /// \brief Samples wi given wo (see ChiangBcsdf::sample for the arguments).
     std::optional<BcsdfSample<T, N>> sample(T h, const Vec3<T>& wo, T uc,
                                             Point2<T> u) const {
-        using std::cos, std::sin;
         Outgoing o = outgoing(h, wo);
         std::array<T, lobes> lobe_pdf = lobe_probabilities(o.ap);
         int p = sample_discrete(std::span<const T>(lobe_pdf), uc, nullptr, &uc);
         if (p < 0) return std::nullopt;
 
-        T sin_theta_i =
-            m_longitudinal[p].sample_sin_theta_i(u.x, u.y, o.sin_theta_o, o.cos_theta_o);
+        T sin_theta_i = m_longitudinal[p].sample_sin_theta_i(u.x, u.y, o.dir.sin_theta,
+                                                             o.dir.cos_theta);
         T cos_theta_i = safe_sqrt(T(1) - sqr(sin_theta_i));
         T dphi = lobe_deflection(p, o.chord.gamma_o, o.chord.gamma_t)
                  + m_azimuthal[p].sample(uc);
-        T cos_dphi = cos(dphi), sin_dphi = sin(dphi);
-        Vec3<T> wi(sin_theta_i,
-                   cos_theta_i * (o.cos_phi_o * cos_dphi - o.sin_phi_o * sin_dphi),
-                   cos_theta_i * (o.sin_phi_o * cos_dphi + o.cos_phi_o * sin_dphi));
+        Vec3<T> wi = o.dir.incident(sin_theta_i, cos_theta_i, dphi);
         LobeTerms mn = lobe_terms(o, sin_theta_i, cos_theta_i, dphi);
         Spec value = o.ap[0] * mn[0];
         T pdf = lobe_pdf[0] * mn[0];
@@ -172,8 +170,7 @@ public:
 
 private:
     struct Outgoing {
-        T sin_theta_o, cos_theta_o;
-        T cos_phi_o, sin_phi_o;
+        OutgoingDirection<T> dir;
         Chord<T> chord;
         Attenuation ap;
     };
@@ -206,28 +203,19 @@ private:
     }
 
     static void check_range(const std::string& name, const T& x, double lo, double hi) {
-        double v = double(value_of(x));
-        if (!(std::isfinite(v) && v >= lo && v <= hi))
-            throw Error(fmt::format("{} = {} is outside [{}, {}]", name, v, lo, hi),
-                        "thread bcsdf");
+        check_parameter(name, x, lo, hi, "thread bcsdf");
     }
 
     Outgoing outgoing(T h, const Vec3<T>& wo) const {
         using std::exp;
         LOOM_DCHECK(value_of(h) >= -1.0001 && value_of(h) <= 1.0001);
         h = clamp(h, -1, 1);
-        Outgoing o;
-        o.sin_theta_o = clamp(wo.x, -1, 1);
-        o.cos_theta_o = safe_sqrt(T(1) - sqr(o.sin_theta_o));
-        if (value_of(o.cos_theta_o) < 1e-6) o.cos_theta_o = T(1e-6);
-        T perp = safe_sqrt(T(sqr(wo.y) + sqr(wo.z)));
-        o.cos_phi_o = value_of(perp) > 0 ? T(wo.y / perp) : T(1);
-        o.sin_phi_o = value_of(perp) > 0 ? T(wo.z / perp) : T(0);
-        o.chord = single_chord(h, o.sin_theta_o, o.cos_theta_o, m_params.eta);
+        Outgoing o{OutgoingDirection<T>(wo), {}, {}};
+        o.chord = single_chord(h, o.dir.sin_theta, o.dir.cos_theta, m_params.eta);
 
-        std::array<T, lobes> lambda = m_params.scale(o.cos_theta_o);
+        std::array<T, lobes> lambda = m_params.scale(o.dir.cos_theta);
         Spec transmittance = exp(m_params.sigma_a * T(-o.chord.length));
-        T guard = energy_guard(lambda, o.sin_theta_o, o.cos_theta_o);
+        T guard = energy_guard(lambda, o.dir.sin_theta, o.dir.cos_theta);
         o.ap[0] = Spec(T(lambda[0] * guard));
         o.ap[1] = transmittance * T(lambda[1] * guard);
         o.ap[2] = transmittance * T(lambda[2] * guard);
@@ -260,18 +248,16 @@ private:
     }
 
     LobeTerms lobe_terms(const Outgoing& o, const Vec3<T>& wi) const {
-        using std::atan2;
         T sin_theta_i = clamp(wi.x, -1, 1);
-        T dphi = atan2(T(o.cos_phi_o * wi.z - o.sin_phi_o * wi.y),
-                       T(o.cos_phi_o * wi.y + o.sin_phi_o * wi.z));
+        T dphi = o.dir.relative_azimuth(wi);
         return lobe_terms(o, sin_theta_i, safe_sqrt(T(1) - sqr(sin_theta_i)), dphi);
     }
     LobeTerms lobe_terms(const Outgoing& o, const T& sin_theta_i, const T& cos_theta_i,
                          const T& dphi) const {
         LobeTerms mn;
         for (int p = 0; p < lobes; ++p)
-            mn[p] = m_longitudinal[p].eval(cos_theta_i, o.cos_theta_o, sin_theta_i,
-                                           o.sin_theta_o)
+            mn[p] = m_longitudinal[p].eval(cos_theta_i, o.dir.cos_theta, sin_theta_i,
+                                           o.dir.sin_theta)
                     * azimuthal_scattering(dphi, p, m_azimuthal[p], o.chord.gamma_o,
                                            o.chord.gamma_t);
         return mn;

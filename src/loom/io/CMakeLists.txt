@@ -2,6 +2,7 @@
 add_library(loom_io STATIC
     circles_file.cpp  circles_file.h
     fit_json.cpp      fit_json.h
+    json_read.cpp     json_read.h
     sim2d_json.cpp    sim2d_json.h
 )
 target_link_libraries(loom_io PUBLIC loom_sim2d loom_fit loom_core nlohmann_json::nlohmann_json

@@ -1,11 +1,11 @@
 #include <array>
 #include <cmath>
-#include <fstream>
 
 #include <fmt/format.h>
 
 #include <loom/core/error.h>
 #include <loom/io/fit_json.h>
+#include <loom/io/json_read.h>
 
 namespace loom::io {
 
@@ -15,17 +15,6 @@ namespace {
 
 ordered_json bound(double x) {
     return std::isfinite(x) ? ordered_json(x) : ordered_json();
-}
-
-template <typename V>
-V field(const nlohmann::json& j, const char* key, const std::string& where) {
-    auto it = j.find(key);
-    if (it == j.end()) throw Error(fmt::format("missing field '{}'", key), where);
-    try {
-        return it->get<V>();
-    } catch (const nlohmann::json::exception&) {
-        throw Error(fmt::format("field '{}' has the wrong type", key), where);
-    }
 }
 
 /// One value per lobe or channel: exactly three numbers.
@@ -106,18 +95,7 @@ ordered_json thread_to_json(const fiber::ThreadParams<double, 3>& t,
 
 fiber::ThreadParams<double, 3> read_thread_file(const std::filesystem::path& path) {
     const std::string where = path.string();
-    std::ifstream in(path);
-    if (!in) throw Error("cannot open the file", where);
-    nlohmann::json doc;
-    try {
-        doc = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw Error(fmt::format("not valid JSON (byte {})", e.byte), where);
-    } catch (const nlohmann::json::out_of_range&) {
-        throw Error("not valid JSON (a number overflows a double)", where);
-    }
-    if (!doc.is_object() || doc.value("schema", nlohmann::json()) != "loom.thread/1")
-        throw Error("not a loom.thread/1 file (schema field)", where);
+    const nlohmann::json doc = read_json_document(path, "loom.thread/1");
 
     fiber::ThreadParams<double, 3> t;
     t.eta = field<double>(doc, "eta", where);

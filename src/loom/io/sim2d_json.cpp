@@ -1,9 +1,9 @@
 #include <cmath>
-#include <fstream>
 
 #include <fmt/format.h>
 
 #include <loom/core/error.h>
+#include <loom/io/json_read.h>
 #include <loom/io/sim2d_json.h>
 
 namespace loom::io {
@@ -63,42 +63,9 @@ nlohmann::ordered_json sim2d_to_json(const sim2d::Sim2dParams& p,
 
 namespace loom::io {
 
-namespace {
-
-template <typename V>
-V field(const nlohmann::json& j, const char* key, const std::string& where) {
-    auto it = j.find(key);
-    if (it == j.end()) throw Error(fmt::format("missing field '{}'", key), where);
-    try {
-        return it->get<V>();
-    } catch (const nlohmann::json::exception&) {
-        throw Error(fmt::format("field '{}' has the wrong type", key), where);
-    }
-}
-
-/// An optional field: \p fallback when absent, else it must have the right type.
-template <typename V>
-V optional_field(const nlohmann::json& j, const char* key, V fallback,
-                 const std::string& where) {
-    return j.contains(key) ? field<V>(j, key, where) : fallback;
-}
-
-}  // namespace
-
 Sim2dFile read_sim2d_file(const std::filesystem::path& path) {
     const std::string where = path.string();
-    std::ifstream in(path);
-    if (!in) throw Error("cannot open the file", where);
-    nlohmann::json doc;
-    try {
-        doc = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw Error(fmt::format("not valid JSON (byte {})", e.byte), where);
-    } catch (const nlohmann::json::out_of_range&) {
-        throw Error("not valid JSON (a number overflows a double)", where);
-    }
-    if (!doc.is_object() || doc.value("schema", nlohmann::json()) != "loom.sim2d/1")
-        throw Error("not a loom.sim2d/1 file (schema field)", where);
+    const nlohmann::json doc = read_json_document(path, "loom.sim2d/1");
 
     Sim2dFile file;
     const nlohmann::json params = field<nlohmann::json>(doc, "params", where);

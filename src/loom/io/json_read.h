@@ -1,0 +1,41 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <loom/core/error.h>
+
+namespace loom::io {
+
+// Reading Loom's own JSON documents: every failure is an Error naming the file (and the
+// place inside it), never a JSON library exception.
+
+/// \brief The JSON document in \p path, which must be an object whose "schema" field is
+/// \p schema. Throws Error naming the file for an unreadable file, invalid JSON
+/// (including numbers that overflow a double) and any other schema.
+nlohmann::json read_json_document(const std::filesystem::path& path,
+                                  const std::string& schema);
+
+/// The field \p key of \p j as a V; throws Error (at \p where) if missing or mistyped.
+template <typename V>
+V field(const nlohmann::json& j, const char* key, const std::string& where) {
+    auto it = j.find(key);
+    if (it == j.end()) throw Error(fmt::format("missing field '{}'", key), where);
+    try {
+        return it->get<V>();
+    } catch (const nlohmann::json::exception&) {
+        throw Error(fmt::format("field '{}' has the wrong type", key), where);
+    }
+}
+
+/// An optional field: \p fallback when absent, else it must have the right type.
+template <typename V>
+V optional_field(const nlohmann::json& j, const char* key, V fallback,
+                 const std::string& where) {
+    return j.contains(key) ? field<V>(j, key, where) : fallback;
+}
+
+}  // namespace loom::io
