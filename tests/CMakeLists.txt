@@ -19,6 +19,7 @@ loom_test_suite(core_tests LABEL fast
 
 loom_test_suite(math_tests LABEL fast
     SOURCES math/bspline_test.cpp math/frame_test.cpp math/fresnel_test.cpp
+            math/microfacet_test.cpp
             math/sampling_test.cpp math/special_test.cpp math/spectrum_test.cpp
     LIBS loom_math)
 
@@ -35,7 +36,7 @@ loom_test_suite(fiber_slow_tests LABEL slow
 
 loom_test_suite(sim2d_tests LABEL fast
     SOURCES sim2d/circle_grid_test.cpp sim2d/cross_section_test.cpp
-            sim2d/simulation_test.cpp
+            sim2d/rough_trace_test.cpp sim2d/simulation_test.cpp
     LIBS loom_sim2d)
 
 loom_test_suite(sim2d_slow_tests LABEL slow

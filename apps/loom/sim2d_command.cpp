@@ -1,4 +1,5 @@
-// loom sim2d: light through the cross-section of a thread (supplement sec. 1.2).
+// loom sim2d and loom sim3d: light through the cross-section of a thread (supplement
+// sec. 1.2), and through a thread of rough fibers in 3D (sec. 2).
 
 #include <memory>
 
@@ -28,6 +29,7 @@ struct Sim2dArgs {
     std::string fiber_radius = "1";
     std::string sigma_a = "0", theta_i = "0";
     std::string out, plot;
+    bool rough = false;  ///< loom sim3d
     sim2d::Sim2dParams params;
 };
 
@@ -54,6 +56,13 @@ sim2d::Sim2dParams make_params(Sim2dArgs& a) {
 /// curve.
 void plot(const std::string& json_path, const std::string& png,
           const sim2d::Sim2dParams& params) {
+    if (params.theta_bins > 0) {
+        run_plot_script(
+            "sim3d.py",
+            fmt::format("fig10 {} {}", shell_quote(png), shell_quote(json_path)),
+            "--plot " + png);
+        return;
+    }
     const bool single = params.fibers == sim2d::FiberSource::Single;
     std::string kind = single ? fmt::format("fig3 --theta-i {} --sigma-a {}",
                                             params.theta_i_deg[0], params.sigma_a[0])
@@ -83,7 +92,7 @@ void run(Sim2dArgs& a) {
             r.sigma_a, r.scattered, r.unscattered, r.absorbed, r.lost, r.rays);
     spdlog::info("{} results in {:.1f} s", run.results.size(), timer.seconds());
 
-    JsonOutput json(text, a.out, !a.plot.empty(), "sim2d");
+    JsonOutput json(text, a.out, !a.plot.empty(), a.rough ? "sim3d" : "sim2d");
     if (!run.complete)
         spdlog::warn("interrupted: wrote the {} results that finished{}",
                      run.results.size(), a.out.empty() ? "" : " to " + a.out);
@@ -91,13 +100,23 @@ void run(Sim2dArgs& a) {
     if (!run.complete) throw Interrupted{};
 }
 
-}  // namespace
-
-void add_sim2d_command(CLI::App& app) {
+/// sim2d's options, and for sim3d (\p rough) the roughness and the theta bins.
+void add_trace_command(CLI::App& app, bool rough) {
     auto a = std::make_shared<Sim2dArgs>();
+    a->rough = rough;
     sim2d::Sim2dParams& p = a->params;
-    CLI::App* cmd = app.add_subcommand(
-        "sim2d", "Monte Carlo light transport through the cross-section of a thread");
+    if (rough) {
+        p.theta_bins = 90;
+        p.roughness = 0.1;
+    }
+    CLI::App* cmd =
+        rough
+            ? app.add_subcommand("sim3d",
+                                 "Monte Carlo light transport in 3D through a thread of "
+                                 "rough fibers, tallied in theta and phi")
+            : app.add_subcommand(
+                "sim2d",
+                "Monte Carlo light transport through the cross-section of a thread");
     cmd->add_option("--fibers", a->fibers,
                     "single (one circle of radius R), random (packings), or a file of "
                     "circles 'x y r' per line")
@@ -132,10 +151,29 @@ void add_sim2d_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_flag("--include-unscattered", p.include_unscattered,
                   "Put rays that miss every fiber into the forward bin");
+    if (rough) {
+        cmd->add_option("--roughness", p.roughness,
+                        "GGX alpha of the fiber surfaces, [0, 1]")
+            ->capture_default_str();
+        cmd->add_option(
+               "--theta-bins", p.theta_bins,
+               "Longitudinal bins of the outgoing direction over [-90, 90] degrees")
+            ->capture_default_str();
+    }
     cmd->add_option("--out", a->out,
-                    "Write the loom.sim2d/1 JSON here (default: stdout)");
+                    rough ? "Write the loom.sim3d/1 JSON here (default: stdout)"
+                          : "Write the loom.sim2d/1 JSON here (default: stdout)");
     cmd->add_option("--plot", a->plot, "Also draw the distributions into this PNG");
     cmd->callback([a] { run(*a); });
+}
+
+}  // namespace
+
+void add_sim2d_command(CLI::App& app) {
+    add_trace_command(app, false);
+}
+void add_sim3d_command(CLI::App& app) {
+    add_trace_command(app, true);
 }
 
 }  // namespace loom::app

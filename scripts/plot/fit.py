@@ -52,30 +52,28 @@ some input is a partial run (complete: false) a missing fit is only a warning. P
 written at 120 dpi, every output through a temporary file renamed over OUT.
 """
 
-import argparse
+import functools
 import json
 import math
 import os
 import sys
-import tempfile
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-try:
-    import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))  # plot_common lives beside it
+# plot_common first: it exits with a `plot: error: ...` line when matplotlib or numpy is missing
+import plot_common  # noqa: E402
+from plot_common import (SIGMA_A, THETA_I, X_LABEL, Y_LABEL, PlotError,  # noqa: E402
+                         describe, draw, finite_curve, finite_number, label_panel_grid,
+                         need_fields, new_parser, phi_deg, phi_grid, radius_value, read_json,
+                         read_sim2d, run, save_png, save_text, warn_or_raise)
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
-    from matplotlib.ticker import FixedLocator, FuncFormatter, LogLocator, NullFormatter
-    import numpy as np
-except ImportError as e:
-    print(f"plot: error: Python module {e.name} is not available "
-          "(apt-get install -y python3-matplotlib python3-numpy)", file=sys.stderr)
-    sys.exit(2)
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.ticker import FixedLocator, FuncFormatter, LogLocator, NullFormatter  # noqa: E402
+import numpy as np  # noqa: E402
 
 SCHEMA = "loom.fit/1"
-SIM_SCHEMA = "loom.sim2d/1"
 MODELS = ("thread", "zhu", "zhu-improved")
 MODES = ("per-angle", "joint")
 MODEL_COLORS = {"thread": "tab:blue", "zhu": "tab:green", "zhu-improved": "tab:red"}
@@ -95,14 +93,11 @@ LOG_RANGE = 1e-4  # log axes show at most [LOG_RANGE * max, 1.4 * max]
 MODEL_CLIP = 2.0  # linear axes show a model curve up to MODEL_CLIP x the simulation's peak
 TOLERANCE = 1e-9  # (fiber_radius, sigma_a, theta_i) match when this close
 DPI = 120
-SIGMA_A = r"$\sigma_\mathrm{a}$"
-THETA_I = r"$\theta_\mathrm{i}$"
-X_LABEL = "outgoing azimuth φ (deg)"
-Y_LABEL = "intensity (per radian per incident ray)"
 
-
-class PlotError(Exception):
-    """A user-facing error: bad input, a missing fit or target, an unwritable output."""
+# plot_common's, at TOLERANCE (relative and absolute)
+same = functools.partial(plot_common.same, rel_tol=TOLERANCE, abs_tol=TOLERANCE)
+unique_sorted = functools.partial(plot_common.unique_sorted, rel_tol=TOLERANCE,
+                                  abs_tol=TOLERANCE)
 
 
 @dataclass(frozen=True)
@@ -149,58 +144,6 @@ class FitSet:
 # Reading
 
 
-def same(a: float | None, b: float | None) -> bool:
-    """Whether two parameter values (None for the single circle) denote the same value."""
-    if a is None or b is None:
-        return a is None and b is None
-    return math.isclose(a, b, rel_tol=TOLERANCE, abs_tol=TOLERANCE)
-
-
-def _number(value, what: str, where: str) -> float:
-    """`value` as a finite float, or a PlotError naming `what` and `where`."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise PlotError(f"{what} must be a finite number, got {json.dumps(value)} ({where})")
-    return float(value)
-
-
-def _radius(value, where: str) -> float | None:
-    """A fiber_radius field: a number, or null for the single circle or a given section."""
-    return None if value is None else _number(value, "fiber_radius", where)
-
-
-def _curve(value, what: str, where: str, bins: int | None = None) -> np.ndarray:
-    """`value` as an array of finite numbers (`bins` of them if given), or a PlotError."""
-    if not isinstance(value, list) or len(value) < 2 or (bins is not None and len(value) != bins):
-        want = f"{bins}" if bins is not None else "at least 2"
-        got = f"{len(value)} values" if isinstance(value, list) else type(value).__name__
-        raise PlotError(f"{what} must be a list of {want} numbers, got {got} ({where})")
-    try:
-        curve = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise PlotError(f"{what} must contain only numbers ({where})") from None
-    if curve.ndim != 1 or not np.all(np.isfinite(curve)):
-        raise PlotError(f"{what} must contain only finite numbers ({where})")
-    return curve
-
-
-def _json_file(path: str) -> dict:
-    """The JSON object in `path`, or a PlotError."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            doc = json.load(f)
-    except OSError as e:
-        raise PlotError(f"cannot read {path}: {e.strerror}") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as e:
-        raise PlotError(f"{path} is not valid JSON: {e}") from None
-    return doc
-
-
-def _check_schema(doc, schema: str, path: str) -> None:
-    if not isinstance(doc, dict) or doc.get("schema") != schema:
-        got = doc.get("schema") if isinstance(doc, dict) else None
-        raise PlotError(f"{path} is not a {schema} file (schema {json.dumps(got)})")
-
-
 @dataclass(frozen=True)
 class SimResult:
     fiber_radius: float | None
@@ -211,25 +154,16 @@ class SimResult:
 
 def _read_target(path: str) -> list[SimResult]:
     """The results of a loom.sim2d/1 file."""
-    doc = _json_file(path)
-    _check_schema(doc, SIM_SCHEMA, path)
-    bins = doc.get("bins")
-    if isinstance(bins, bool) or not isinstance(bins, int) or bins < 2:
-        raise PlotError(f"bins must be an integer >= 2, got {json.dumps(bins)} ({path})")
-    if not isinstance(doc.get("results"), list):
-        raise PlotError(f"missing 'results' array ({path})")
+    doc, bins = read_sim2d(path)
     results = []
     for i, obj in enumerate(doc["results"]):
         where = f"{path}, results[{i}]"
-        if not isinstance(obj, dict):
-            raise PlotError(f"a result must be an object ({where})")
-        for key in ("fiber_radius", "sigma_a", "theta_i_deg", "intensity"):
-            if key not in obj:
-                raise PlotError(f"missing field '{key}' ({where})")
-        results.append(SimResult(_radius(obj["fiber_radius"], where),
-                                 _number(obj["sigma_a"], "sigma_a", where),
-                                 _number(obj["theta_i_deg"], "theta_i_deg", where),
-                                 _curve(obj["intensity"], "intensity", where, bins)))
+        need_fields(obj, "a result", ("fiber_radius", "sigma_a", "theta_i_deg", "intensity"),
+                    where)
+        results.append(SimResult(radius_value(obj["fiber_radius"], where),
+                                 finite_number(obj["sigma_a"], "sigma_a", where),
+                                 finite_number(obj["theta_i_deg"], "theta_i_deg", where),
+                                 finite_curve(obj["intensity"], "intensity", where, bins)))
     return results
 
 
@@ -246,30 +180,18 @@ def resolve_target(target: str, fit_path: str) -> str:
     raise PlotError(f"cannot find the target {target} of {fit_path}{where}")
 
 
-def describe(radius: float | None, sigma_a: float, theta_i: float | None = None) -> str:
-    """A fit's key, as error messages name it."""
-    what = "single circle" if radius is None else f"fiber_radius = {radius:g}"
-    text = f"{what}, sigma_a = {sigma_a:g}"
-    return text if theta_i is None else f"{text}, theta_i = {theta_i:g}"
-
-
 def _parse_angle(obj, where: str) -> tuple[float, float, float, np.ndarray]:
-    if not isinstance(obj, dict):
-        raise PlotError(f"an angle must be an object ({where})")
-    for key in ("theta_i_deg", "relative_l2", "max_abs", "curve"):
-        if key not in obj:
-            raise PlotError(f"missing field '{key}' ({where})")
-    return (_number(obj["theta_i_deg"], "theta_i_deg", where),
-            _number(obj["relative_l2"], "relative_l2", where),
-            _number(obj["max_abs"], "max_abs", where),
-            _curve(obj["curve"], "curve", where))
+    need_fields(obj, "an angle", ("theta_i_deg", "relative_l2", "max_abs", "curve"), where)
+    return (finite_number(obj["theta_i_deg"], "theta_i_deg", where),
+            finite_number(obj["relative_l2"], "relative_l2", where),
+            finite_number(obj["max_abs"], "max_abs", where),
+            finite_curve(obj["curve"], "curve", where))
 
 
 def _read_fit_file(path: str, targets: dict | None) -> tuple[list[Fit], bool, str, str]:
     """One loom.fit/1 file: (fits, complete, model, mode). With `targets` (a cache of read
     sim2d files by path) every angle gets its simulated curve."""
-    doc = _json_file(path)
-    _check_schema(doc, SCHEMA, path)
+    doc = read_json(path, SCHEMA)
     model, mode = doc.get("model"), doc.get("mode")
     if model not in MODELS:
         raise PlotError(f"model must be one of {', '.join(MODELS)}, got {json.dumps(model)} "
@@ -297,16 +219,12 @@ def _read_fit_file(path: str, targets: dict | None) -> tuple[list[Fit], bool, st
     fits = []
     for i, obj in enumerate(doc["fits"]):
         where = f"{path}, fits[{i}]"
-        if not isinstance(obj, dict):
-            raise PlotError(f"a fit must be an object ({where})")
-        for key in ("fiber_radius", "sigma_a", "parameters", "angles"):
-            if key not in obj:
-                raise PlotError(f"missing field '{key}' ({where})")
-        radius = _radius(obj["fiber_radius"], where)
-        sigma_a = _number(obj["sigma_a"], "sigma_a", where)
+        need_fields(obj, "a fit", ("fiber_radius", "sigma_a", "parameters", "angles"), where)
+        radius = radius_value(obj["fiber_radius"], where)
+        sigma_a = finite_number(obj["sigma_a"], "sigma_a", where)
         if not isinstance(obj["parameters"], dict):
             raise PlotError(f"parameters must be an object ({where})")
-        parameters = {name: _number(v, f"parameters.{name}", where)
+        parameters = {name: finite_number(v, f"parameters.{name}", where)
                       for name, v in obj["parameters"].items()}
         raw = obj["angles"]
         if not isinstance(raw, list) or not raw:
@@ -366,15 +284,6 @@ def load(paths: list[str], with_targets: bool = True) -> FitSet:
 
 # ---------------------------------------------------------------------------------------
 # Selecting
-
-
-def unique_sorted(values) -> list:
-    """Distinct values (up to `same`), ascending, None (the single circle) first."""
-    out: list = []
-    for v in sorted(values, key=lambda v: (v is not None, v or 0.0)):
-        if not out or not same(out[-1], v):
-            out.append(v)
-    return out
 
 
 def models_in(fits: list[Fit]) -> list[str]:
@@ -452,20 +361,8 @@ def target_labels(fits: list[Fit]) -> dict[str, str]:
     return {k: written[k] if names[k] in clash else names[k] for k in keys}
 
 
-def warn_or_raise(fs: FitSet, message: str) -> None:
-    """A missing fit is an error, or only a warning when some input is a partial run."""
-    if fs.complete:
-        raise PlotError(message)
-    print(f"plot: warning: {message}; left out (partial run)", file=sys.stderr)
-
-
 # ---------------------------------------------------------------------------------------
 # Drawing
-
-
-def phi_deg(bins: int) -> np.ndarray:
-    """Bin centres in degrees, from just above -180 to just below 180."""
-    return -180.0 + (np.arange(bins) + 0.5) * (360.0 / bins)
 
 
 def radius_text(radius: float | None) -> str:
@@ -498,12 +395,7 @@ def axis_limits(sim: np.ndarray | None, models: list[np.ndarray], log: bool) -> 
 
 def style_phi_axis(ax, log: bool, limits: tuple) -> None:
     """x from -180 to 180 deg with 90 deg ticks; a log or linear y axis with these limits."""
-    ax.set_xlim(-180, 180)
-    ax.set_xticks(np.arange(-180, 181, 90))
-    ax.set_xticks(np.arange(-180, 181, 30), minor=True)
-    ax.axvline(0, color="0.75", linewidth=0.6, zorder=0)
-    ax.grid(True, which="major", color="0.9", linewidth=0.6)
-    ax.set_axisbelow(True)
+    phi_grid(ax, 90, 30)
     ax.tick_params(labelsize=8)
     if log:
         ax.set_yscale("log")
@@ -533,11 +425,6 @@ def label_log_axis(ax) -> None:
     ax.yaxis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
     ax.yaxis.set_minor_locator(LogLocator(base=10, subs=np.arange(2, 10)))
     ax.yaxis.set_minor_formatter(NullFormatter())
-
-
-def draw(ax, x: np.ndarray, y: np.ndarray, log: bool, **style) -> None:
-    """A curve; on a log axis its zero bins are left as gaps."""
-    ax.plot(x, np.where(y > 0, y, np.nan) if log else y, **style)
 
 
 def error_box(ax, entries: list[tuple[str, AngleFit, bool]]) -> None:
@@ -579,25 +466,10 @@ def legend_handles(models: list[str]) -> tuple[list, list[str]]:
 
 
 def legend_layout(models: list[str], width: float) -> tuple[int, float]:
-    """(columns, height in inches) of the figure-wide legend of legend_handles(models) in a
-    figure `width` inches wide."""
-    labels = legend_handles(models)[1]
-    entry = 0.8 + 0.085 * max(len(label) for label in labels)  # handle and text at 10 pt
-    ncol = max(1, min(len(labels), int((width - 0.3) / entry)))
-    return ncol, 0.2 + 0.25 * math.ceil(len(labels) / ncol)
-
-
-def label_panel_grid(axes, n_panels: int, ncols: int, ylabel: str = Y_LABEL) -> None:
-    """Axis labels on the left column and the lowest panel of each column; hides the
-    unused panels of the grid."""
-    for i, ax in enumerate(axes.flat[:n_panels]):
-        if i % ncols == 0:
-            ax.set_ylabel(ylabel, fontsize=9)
-        if i + ncols >= n_panels:  # nothing below it: label its x axis
-            ax.set_xlabel(X_LABEL, fontsize=9)
-            ax.xaxis.set_tick_params(labelbottom=True)
-    for ax in axes.flat[n_panels:]:
-        ax.set_visible(False)
+    """(columns, height in inches) of the figure-wide legend of legend_handles(models), at
+    10 pt, in a figure `width` inches wide."""
+    return plot_common.legend_layout(legend_handles(models)[1], width, handle=0.8, char=0.085,
+                                     margin=0.3, base=0.2, row=0.25)
 
 
 def wrap_title(title: str, width: float) -> str:
@@ -672,7 +544,8 @@ def plot_curves(fs: FitSet, args):
         if len(labels) > 1:
             title = f"{labels[target]}\n{title}"
         ax.set_title(title, fontsize=9.5)
-    label_panel_grid(axes, n, ncols, Y_LABEL if n == 1 else "intensity (per rad per ray)")
+    label_panel_grid(axes, n, ncols, Y_LABEL if n == 1 else "intensity (per rad per ray)",
+                     fontsize=9)
     fig.legend(*legend_handles(models), loc="lower center", ncol=legend_ncol, frameon=False,
                fontsize=10)
     title = f"Fitted {model_names(models)} model{'s' if len(models) > 1 else ''} " \
@@ -808,7 +681,7 @@ def plot_fig7(fs: FitSet, args):
                      if same(t, theta)]
             row.append(found[0] if found else None)
             if not found:
-                warn_or_raise(fs, f"no {model} fit for {describe(radius, sigma_a, theta)}")
+                warn_or_raise(fs.complete, f"no {model} fit for {describe(radius, sigma_a, theta)}")
         present = [fa for fa in row if fa is not None]
         sims = [a.sim for _, a in present if a.sim is not None]
         limits = axis_limits(np.concatenate(sims) if sims else None,
@@ -876,8 +749,8 @@ def plot_fig8(fs: FitSet, args):
                 if found:
                     panel.append(found[0])
                 else:
-                    warn_or_raise(fs, f"no {mode} {model} fit for "
-                                      f"{describe(radius, sigma_a, theta)}")
+                    warn_or_raise(fs.complete, f"no {mode} {model} fit for "
+                                               f"{describe(radius, sigma_a, theta)}")
             if panel:
                 draw_panel(ax, panel, args.log)
             ax.set_title(f"{mode}, {THETA_I} = {theta:g}°", fontsize=9.5)
@@ -975,46 +848,6 @@ def error_table(fs: FitSet, args) -> str:
 # Writing and the command line
 
 
-def _write_atomic(out: str, suffix: str, write) -> None:
-    """Calls write(file) on a temporary file beside `out`, then renames it over `out`."""
-    directory = os.path.dirname(os.path.abspath(out))
-    try:
-        fd, tmp = tempfile.mkstemp(dir=directory, prefix=Path(out).name + ".", suffix=suffix)
-    except OSError as e:
-        raise PlotError(f"cannot write {out}: {e.strerror}") from None
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)  # mkstemp makes it 0600; give it a normal file's mode
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, out)
-    except OSError as e:
-        raise PlotError(f"cannot write {out}: {e.strerror}") from None
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-
-
-def save_atomic(fig, out: str) -> None:
-    """Writes the PNG to a temporary file beside `out`, then renames it over `out`."""
-    _write_atomic(out, ".tmp.png", lambda f: fig.savefig(f, format="png", dpi=DPI))
-
-
-def save_text_atomic(text: str, out: str) -> None:
-    _write_atomic(out, ".tmp", lambda f: f.write(text.encode("utf-8")))
-
-
-class Parser(argparse.ArgumentParser):
-    """argparse with errors in the `plot: error: ...` form."""
-
-    def error(self, message):
-        self.print_usage(sys.stderr)
-        self.exit(2, f"plot: error: {message}\n")
-
-
 PLOTS = {"curves": plot_curves, "fig6": plot_fig6, "fig7": plot_fig7, "fig8": plot_fig8}
 KINDS = list(PLOTS) + ["table"]
 OPTIONS = {  # which options each kind takes
@@ -1027,17 +860,15 @@ OPTIONS = {  # which options each kind takes
 
 
 def parse_args(argv: list[str]):
-    parser = Parser(description="Plot loom.fit/1 results as PNG figures (Figs. 6-8 of the "
-                                "Xia et al. supplement, or every fit of a run) or tabulate "
-                                "their errors as Markdown.")
-    parser.add_argument("kind", choices=KINDS, metavar="KIND",
-                        help="curves (every fit, one panel each), fig6 (thread scale factors "
-                             "against cos theta_i), fig7 (sigma_a x fiber radius grid at one "
-                             "theta_i), fig8 (thread vs zhu vs zhu-improved per theta_i), "
-                             "table (Markdown table of the errors)")
-    parser.add_argument("out", metavar="OUT", help="the PNG (table: the Markdown file) to write")
-    parser.add_argument("inputs", nargs="+", metavar="IN.json",
-                        help="loom.fit/1 files; their fits are merged")
+    parser = new_parser(
+        description="Plot loom.fit/1 results as PNG figures (Figs. 6-8 of the Xia et al. "
+                    "supplement, or every fit of a run) or tabulate their errors as Markdown.",
+        kinds=KINDS,
+        kind_help="curves (every fit, one panel each), fig6 (thread scale factors against cos "
+                  "theta_i), fig7 (sigma_a x fiber radius grid at one theta_i), fig8 (thread vs "
+                  "zhu vs zhu-improved per theta_i), table (Markdown table of the errors)",
+        out_metavar="OUT", out_help="the PNG (table: the Markdown file) to write",
+        inputs_help="loom.fit/1 files; their fits are merged")
     parser.add_argument("--sigma-a", type=float, metavar="X",
                         help="simulated sigma_a of the group (fig6/fig8; default: the smallest "
                              "present); curves/table: show only this sigma_a")
@@ -1063,22 +894,19 @@ def parse_args(argv: list[str]):
     return args
 
 
+def write_output(args) -> None:
+    if any(os.path.realpath(args.out) == os.path.realpath(p) for p in args.inputs):
+        raise PlotError(f"the output {args.out} is one of the input files")
+    if args.kind == "table":
+        text = error_table(load(args.inputs, with_targets=False), args)
+        save_text(text, args.out)
+        sys.stdout.write(text)
+    else:
+        save_png(PLOTS[args.kind](load(args.inputs), args), args.out, DPI)
+
+
 def main(argv: list[str]) -> int:
-    args = parse_args(argv)
-    try:
-        if any(os.path.realpath(args.out) == os.path.realpath(p) for p in args.inputs):
-            raise PlotError(f"the output {args.out} is one of the input files")
-        if args.kind == "table":
-            text = error_table(load(args.inputs, with_targets=False), args)
-            save_text_atomic(text, args.out)
-            sys.stdout.write(text)
-        else:
-            fig = PLOTS[args.kind](load(args.inputs), args)
-            save_atomic(fig, args.out)
-    except PlotError as e:
-        print(f"plot: error: {e}", file=sys.stderr)
-        return 2
-    return 0
+    return run(write_output, parse_args(argv))
 
 
 if __name__ == "__main__":

@@ -35,23 +35,21 @@ import json
 import math
 import os
 import sys
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-try:
-    import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))  # plot_common lives beside it
+# plot_common first: it exits with a `plot: error: ...` line when matplotlib or numpy is missing
+from plot_common import (SIGMA_A, THETA_I, X_LABEL, Y_LABEL, PlotError,  # noqa: E402
+                         describe, draw, finite_number, label_panel_grid, legend_layout,
+                         need_fields, new_parser, number_array, phi_deg, phi_grid, radius_value,
+                         read_sim2d, run, same, save_png, unique_sorted, warn_or_raise)
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
-    import numpy as np
-except ImportError as e:
-    print(f"plot: error: Python module {e.name} is not available "
-          "(apt-get install -y python3-matplotlib python3-numpy)", file=sys.stderr)
-    sys.exit(2)
+import matplotlib  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+import numpy as np  # noqa: E402
 
-SCHEMA = "loom.sim2d/1"
 LOBES = ("R", "TT", "TRT", "higher")
 LOBE_COLORS = {"R": "tab:blue", "TT": "tab:orange", "TRT": "tab:green", "higher": "tab:purple"}
 SINGLE_COLOR = "black"
@@ -62,14 +60,6 @@ THETA_DASHES = ("-", (0, (5, 2)), (0, (1.5, 1.5)), (0, (6, 2, 1.5, 2)), (0, (10,
                 (0, (3, 1, 1, 1, 1, 1)))  # curves: θ_i by line style when colour shows the section
 LOG_RANGE = 1e-4  # log axes show [LOG_RANGE * max, 2 * max]
 DPI = 150
-SIGMA_A = r"$\sigma_\mathrm{a}$"
-THETA_I = r"$\theta_\mathrm{i}$"
-X_LABEL = "outgoing azimuth φ (deg)"
-Y_LABEL = "intensity (per radian per incident ray)"
-
-
-class PlotError(Exception):
-    """A user-facing error: bad input, a missing result, an unwritable output."""
 
 
 @dataclass(frozen=True)
@@ -101,29 +91,10 @@ class Dataset:
 # Reading
 
 
-def same(a: float | None, b: float | None) -> bool:
-    """Whether two parameter values (None for the single circle) denote the same value."""
-    if a is None or b is None:
-        return a is None and b is None
-    return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
-
-
-def _number(value, what: str, where: str) -> float:
-    """`value` as a finite float, or a PlotError naming `what` and `where`."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise PlotError(f"{what} must be a finite number, got {json.dumps(value)} ({where})")
-    return float(value)
-
-
 def _curve(value, bins: int, what: str, where: str) -> np.ndarray:
-    """`value` as an array of `bins` finite numbers, or a PlotError."""
-    if not isinstance(value, list) or len(value) != bins:
-        got = f"{len(value)} values" if isinstance(value, list) else type(value).__name__
-        raise PlotError(f"{what} must be a list of {bins} numbers, got {got} ({where})")
-    try:
-        curve = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise PlotError(f"{what} must contain only numbers ({where})") from None
+    """`value` as an array of `bins` finite numbers, or a PlotError (with a message of its own
+    for a non-finite value; unlike plot_common.finite_curve() it lets a nested list through)."""
+    curve = number_array(value, what, where, bins)
     if not np.all(np.isfinite(curve)):
         raise PlotError(f"{what} contains a non-finite value ({where})")
     return curve
@@ -131,22 +102,16 @@ def _curve(value, bins: int, what: str, where: str) -> np.ndarray:
 
 def _parse_result(obj, bins: int, where: str, fibers: str | None) -> Result:
     """One element of a file's `results` array."""
-    if not isinstance(obj, dict):
-        raise PlotError(f"a result must be an object ({where})")
-    for key in ("fiber_radius", "sigma_a", "theta_i_deg", "intensity"):
-        if key not in obj:
-            raise PlotError(f"missing field '{key}' ({where})")
-    radius = obj["fiber_radius"]
-    if radius is not None:
-        radius = _number(radius, "fiber_radius", where)
+    need_fields(obj, "a result", ("fiber_radius", "sigma_a", "theta_i_deg", "intensity"), where)
+    radius = radius_value(obj["fiber_radius"], where)
     lobes = obj.get("lobes")
     if lobes is not None:
         if not isinstance(lobes, dict) or any(name not in lobes for name in LOBES):
             raise PlotError(f"lobes must be an object with {', '.join(LOBES)} ({where})")
         lobes = {name: _curve(lobes[name], bins, f"lobes.{name}", where) for name in LOBES}
     return Result(fiber_radius=radius,
-                  sigma_a=_number(obj["sigma_a"], "sigma_a", where),
-                  theta_i_deg=_number(obj["theta_i_deg"], "theta_i_deg", where),
+                  sigma_a=finite_number(obj["sigma_a"], "sigma_a", where),
+                  theta_i_deg=finite_number(obj["theta_i_deg"], "theta_i_deg", where),
                   intensity=_curve(obj["intensity"], bins, "intensity", where),
                   lobes=lobes,
                   source=where,
@@ -155,21 +120,7 @@ def _parse_result(obj, bins: int, where: str, fibers: str | None) -> Result:
 
 def _read_file(path: str) -> tuple[int, list[Result], bool, float | None]:
     """One loom.sim2d/1 file: (bins, results, complete, thread radius or None)."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            doc = json.load(f)
-    except OSError as e:
-        raise PlotError(f"cannot read {path}: {e.strerror}") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as e:
-        raise PlotError(f"{path} is not valid JSON: {e}") from None
-    if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
-        got = doc.get("schema") if isinstance(doc, dict) else None
-        raise PlotError(f"{path} is not a {SCHEMA} file (schema {json.dumps(got)})")
-    bins = doc.get("bins")
-    if isinstance(bins, bool) or not isinstance(bins, int) or bins < 2:
-        raise PlotError(f"bins must be an integer >= 2, got {json.dumps(bins)} ({path})")
-    if not isinstance(doc.get("results"), list):
-        raise PlotError(f"missing 'results' array ({path})")
+    doc, bins = read_sim2d(path)
     params = doc.get("params") if isinstance(doc.get("params"), dict) else {}
     fibers = params.get("fibers")
     if fibers is not None and not isinstance(fibers, str):
@@ -178,7 +129,7 @@ def _read_file(path: str) -> tuple[int, list[Result], bool, float | None]:
                for i, obj in enumerate(doc["results"])]
     thread_radius = params.get("thread_radius")
     if thread_radius is not None:
-        thread_radius = _number(thread_radius, "params.thread_radius", path)
+        thread_radius = finite_number(thread_radius, "params.thread_radius", path)
     return bins, results, doc.get("complete", True) is not False, thread_radius
 
 
@@ -210,12 +161,6 @@ def load(paths: list[str]) -> Dataset:
 # Selecting
 
 
-def describe(radius: float | None, sigma_a: float, theta_i: float) -> str:
-    """A result's key, as error messages name it."""
-    what = "single circle" if radius is None else f"fiber_radius = {radius:g}"
-    return f"{what}, sigma_a = {sigma_a:g}, theta_i = {theta_i:g}"
-
-
 def matches(r: Result, radius: float | None, sigma_a: float, theta_i: float) -> bool:
     """Whether `r` has this key."""
     return (same(r.fiber_radius, radius) and same(r.sigma_a, sigma_a)
@@ -228,15 +173,6 @@ def find(ds: Dataset, radius: float | None, sigma_a: float, theta_i: float) -> R
         if matches(r, radius, sigma_a, theta_i):
             return r
     raise PlotError(f"no result for {describe(radius, sigma_a, theta_i)} in the input files")
-
-
-def unique_sorted(values) -> list[float]:
-    """Distinct values (up to `same`), ascending."""
-    out: list[float] = []
-    for v in sorted(values):
-        if not out or not same(out[-1], v):
-            out.append(v)
-    return out
 
 
 def sigma_a_values(ds: Dataset, theta_i: float, single_only: bool = False) -> list[float]:
@@ -268,11 +204,6 @@ def pick_radii(ds: Dataset, args) -> list[float]:
 # Drawing
 
 
-def phi_deg(bins: int) -> np.ndarray:
-    """Bin centres in degrees, from just above -180 to just below 180."""
-    return -180.0 + (np.arange(bins) + 0.5) * (360.0 / bins)
-
-
 def radius_colors(radii: list[float]) -> list:
     """One colour per fiber radius from a sequential colormap (light end left out)."""
     cmap = matplotlib.colormaps[RADIUS_COLORMAP]
@@ -281,12 +212,7 @@ def radius_colors(radii: list[float]) -> list:
 
 def style_phi_axis(ax, log: bool, peak: float) -> None:
     """x from -180 to 180 deg with 45 deg ticks; a log or linear y axis up to `peak`."""
-    ax.set_xlim(-180, 180)
-    ax.set_xticks(np.arange(-180, 181, 45))
-    ax.set_xticks(np.arange(-180, 181, 15), minor=True)
-    ax.axvline(0, color="0.75", linewidth=0.6, zorder=0)
-    ax.grid(True, which="major", color="0.9", linewidth=0.6)
-    ax.set_axisbelow(True)
+    phi_grid(ax, 45, 15)
     if peak <= 0:
         return
     if log:
@@ -294,11 +220,6 @@ def style_phi_axis(ax, log: bool, peak: float) -> None:
         ax.set_ylim(LOG_RANGE * peak, 2.0 * peak)
     else:
         ax.set_ylim(0, 1.05 * peak)
-
-
-def draw(ax, x: np.ndarray, y: np.ndarray, log: bool, **style) -> None:
-    """A curve; on a log axis its zero bins are left as gaps."""
-    ax.plot(x, np.where(y > 0, y, np.nan) if log else y, **style)
 
 
 def conditions(ds: Dataset, theta_i: float | None, sigma_a: float | None = None) -> str:
@@ -330,9 +251,7 @@ def lookup(ds: Dataset, radius: float | None, sigma_a: float, theta_i: float) ->
     try:
         return find(ds, radius, sigma_a, theta_i)
     except PlotError as e:
-        if ds.complete:
-            raise
-        print(f"plot: warning: {e}; left out (partial run)", file=sys.stderr)
+        warn_or_raise(ds.complete, str(e))
         return None
 
 
@@ -351,19 +270,6 @@ def draw_comparison(ax, ds: Dataset, styles, sigma_a: float, theta_i: float, log
 def legend_entries(styles) -> tuple[list, list[str]]:
     """Legend handles and labels for `styles`, whichever curves a panel happened to draw."""
     return [Line2D([], [], **style) for _, _, style in styles], [label for label, _, _ in styles]
-
-
-def label_panel_grid(axes, n_panels: int, ncols: int) -> None:
-    """Axis labels on the left column and the lowest panel of each column; hides the
-    unused panels of the grid."""
-    for i, ax in enumerate(axes.flat[:n_panels]):
-        if i % ncols == 0:
-            ax.set_ylabel(Y_LABEL)
-        if i + ncols >= n_panels:  # nothing below it: label its x axis
-            ax.set_xlabel(X_LABEL)
-            ax.xaxis.set_tick_params(labelbottom=True)
-    for ax in axes.flat[n_panels:]:
-        ax.set_visible(False)
 
 
 def plot_fig3(ds: Dataset, args):
@@ -478,10 +384,8 @@ def curve_results(ds: Dataset, args) -> list[Result]:
         radii = unique_sorted(args.radii)
         for radius in radii:
             if not any(same(r.fiber_radius, radius) for r in results):
-                message = f"no results for fiber_radius = {radius:g} in the input files"
-                if ds.complete:
-                    raise PlotError(message)
-                print(f"plot: warning: {message}; left out (partial run)", file=sys.stderr)
+                warn_or_raise(ds.complete,
+                              f"no results for fiber_radius = {radius:g} in the input files")
         results = [r for r in results if r.fiber_radius is None
                    or any(same(r.fiber_radius, radius) for radius in radii)]
         if not results:
@@ -565,14 +469,6 @@ def title_of(sections: list[Section]) -> str:
     return f"Azimuthal scattering function: {what}"
 
 
-def legend_layout(labels: list[str], width: float) -> tuple[int, float]:
-    """(columns, height in inches) of a figure-wide legend of these labels, `width` wide."""
-    chars = max(len(label.replace(THETA_I, "θi")) for label in labels)
-    entry = 0.9 + 0.075 * chars  # handle and text, inches
-    ncol = max(1, min(len(labels), int((width - 0.4) / entry)))
-    return ncol, 0.15 + 0.24 * math.ceil(len(labels) / ncol)
-
-
 def plot_curves(ds: Dataset, args):
     """Every (section, θ_i) of the results, one panel per σa, three per row."""
     results = curve_results(ds, args)
@@ -617,29 +513,6 @@ def plot_curves(ds: Dataset, args):
 # Writing and the command line
 
 
-def save_atomic(fig, out: str) -> None:
-    """Writes the PNG to a temporary file beside `out`, then renames it over `out`."""
-    directory = os.path.dirname(os.path.abspath(out))
-    try:
-        fd, tmp = tempfile.mkstemp(dir=directory, prefix=Path(out).name + ".", suffix=".tmp.png")
-    except OSError as e:
-        raise PlotError(f"cannot write {out}: {e.strerror}") from None
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)  # mkstemp makes it 0600; give it a normal file's mode
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format="png", dpi=DPI)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, out)
-    except OSError as e:
-        raise PlotError(f"cannot write {out}: {e.strerror}") from None
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-
-
 def radius_list(text: str) -> list[float]:
     """argparse type for --radii: a comma-separated list of positive numbers."""
     try:
@@ -651,28 +524,19 @@ def radius_list(text: str) -> list[float]:
     return values
 
 
-class Parser(argparse.ArgumentParser):
-    """argparse with errors in the `plot: error: ...` form."""
-
-    def error(self, message):
-        self.print_usage(sys.stderr)
-        self.exit(2, f"plot: error: {message}\n")
-
-
 PLOTS = {"fig3": plot_fig3, "fig4": plot_fig4, "fig5": plot_fig5, "curves": plot_curves}
 
 
 def parse_args(argv: list[str]):
-    parser = Parser(description="Plot loom.sim2d/1 results as PNG figures "
-                                "(Figs. 3-5 of the Xia et al. supplement, or every "
-                                "curve of a run).")
-    parser.add_argument("kind", choices=PLOTS, metavar="KIND",
-                        help="fig3 (single circle and its lobes), fig4 (single vs multiple "
-                             "fibers at one sigma_a), fig5 (fig4 for every sigma_a), curves "
-                             "(every result of an arbitrary run, one panel per sigma_a)")
-    parser.add_argument("out", metavar="OUT.png", help="the PNG to write")
-    parser.add_argument("inputs", nargs="+", metavar="IN.json",
-                        help="loom.sim2d/1 files; their results are merged")
+    parser = new_parser(
+        description="Plot loom.sim2d/1 results as PNG figures (Figs. 3-5 of the Xia et al. "
+                    "supplement, or every curve of a run).",
+        kinds=PLOTS,
+        kind_help="fig3 (single circle and its lobes), fig4 (single vs multiple fibers at one "
+                  "sigma_a), fig5 (fig4 for every sigma_a), curves (every result of an "
+                  "arbitrary run, one panel per sigma_a)",
+        out_metavar="OUT.png", out_help="the PNG to write",
+        inputs_help="loom.sim2d/1 files; their results are merged")
     parser.add_argument("--sigma-a", type=float, metavar="X",
                         help="sigma_a for fig3/fig4 (default: the smallest present); "
                              "curves: show only this sigma_a (default: all)")
@@ -690,15 +554,12 @@ def parse_args(argv: list[str]):
     return args
 
 
+def write_output(args) -> None:
+    save_png(PLOTS[args.kind](load(args.inputs), args), args.out, DPI)
+
+
 def main(argv: list[str]) -> int:
-    args = parse_args(argv)
-    try:
-        fig = PLOTS[args.kind](load(args.inputs), args)
-        save_atomic(fig, args.out)
-    except PlotError as e:
-        print(f"plot: error: {e}", file=sys.stderr)
-        return 2
-    return 0
+    return run(write_output, parse_args(argv))
 
 
 if __name__ == "__main__":

@@ -95,7 +95,7 @@ ordered_json thread_to_json(const fiber::ThreadParams<double, 3>& t,
 
 fiber::ThreadParams<double, 3> read_thread_file(const std::filesystem::path& path) {
     const std::string where = path.string();
-    const nlohmann::json doc = read_json_document(path, "loom.thread/1");
+    const nlohmann::json doc = read_json_document(path, {"loom.thread/1"});
 
     fiber::ThreadParams<double, 3> t;
     t.eta = field<double>(doc, "eta", where);

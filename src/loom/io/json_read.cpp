@@ -1,11 +1,13 @@
 #include <fstream>
 
+#include <fmt/ranges.h>
+
 #include <loom/io/json_read.h>
 
 namespace loom::io {
 
 nlohmann::json read_json_document(const std::filesystem::path& path,
-                                  const std::string& schema) {
+                                  std::initializer_list<std::string> schemas) {
     const std::string where = path.string();
     std::ifstream in(path);
     if (!in) throw Error("cannot open the file", where);
@@ -17,9 +19,12 @@ nlohmann::json read_json_document(const std::filesystem::path& path,
     } catch (const nlohmann::json::out_of_range&) {
         throw Error("not valid JSON (a number overflows a double)", where);
     }
-    if (!doc.is_object() || doc.value("schema", nlohmann::json()) != schema)
-        throw Error(fmt::format("not a {} file (schema field)", schema), where);
-    return doc;
+    const nlohmann::json schema =
+        doc.is_object() ? doc.value("schema", nlohmann::json()) : nlohmann::json();
+    for (const std::string& s : schemas)
+        if (schema == s) return doc;
+    throw Error(fmt::format("not a {} file (schema field)", fmt::join(schemas, " or ")),
+                where);
 }
 
 }  // namespace loom::io

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 
 #include <fmt/format.h>
@@ -14,10 +15,10 @@ namespace loom::io {
 // place inside it), never a JSON library exception.
 
 /// \brief The JSON document in \p path, which must be an object whose "schema" field is
-/// \p schema. Throws Error naming the file for an unreadable file, invalid JSON
+/// one of \p schemas. Throws Error naming the file for an unreadable file, invalid JSON
 /// (including numbers that overflow a double) and any other schema.
 nlohmann::json read_json_document(const std::filesystem::path& path,
-                                  const std::string& schema);
+                                  std::initializer_list<std::string> schemas);
 
 /// The field \p key of \p j as a V; throws Error (at \p where) if missing or mistyped.
 template <typename V>

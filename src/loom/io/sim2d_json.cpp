@@ -30,6 +30,11 @@ nlohmann::ordered_json sim2d_to_json(const sim2d::Sim2dParams& p,
         {"include_unscattered", p.include_unscattered},
         {"max_interactions", p.max_interactions},
     };
+    const bool rough = p.theta_bins > 0;
+    if (rough) {
+        params["theta_bins"] = p.theta_bins;
+        params["roughness"] = p.roughness;
+    }
     ordered_json results = ordered_json::array();
     for (const sim2d::Sim2dResult& r : run.results) {
         ordered_json j = {
@@ -37,8 +42,17 @@ nlohmann::ordered_json sim2d_to_json(const sim2d::Sim2dParams& p,
              r.fiber_radius ? ordered_json(*r.fiber_radius) : ordered_json()},
             {"theta_i_deg", r.theta_i_deg},
             {"sigma_a", r.sigma_a},
-            {"intensity", r.intensity},
         };
+        if (rough) {
+            ordered_json rows = ordered_json::array();
+            for (int t = 0; t < p.theta_bins; ++t)
+                rows.push_back(
+                    std::vector<double>(r.intensity.begin() + t * p.bins,
+                                        r.intensity.begin() + (t + 1) * p.bins));
+            j["intensity"] = std::move(rows);
+        } else {
+            j["intensity"] = r.intensity;
+        }
         if (r.lobes)
             j["lobes"] = {{"R", (*r.lobes)[0]},
                           {"TT", (*r.lobes)[1]},
@@ -52,11 +66,21 @@ nlohmann::ordered_json sim2d_to_json(const sim2d::Sim2dParams& p,
         j["rays"] = r.rays;
         results.push_back(std::move(j));
     }
-    return {{"schema", "loom.sim2d/1"},
-            {"params", params},
-            {"bins", p.bins},
-            {"complete", run.complete},
-            {"results", results}};
+    ordered_json doc = {{"schema", rough ? "loom.sim3d/1" : "loom.sim2d/1"},
+                        {"params", params},
+                        {"bins", p.bins}};
+    if (rough) {
+        std::vector<double> theta_edges, phi_edges;
+        for (int t = 0; t <= p.theta_bins; ++t)
+            theta_edges.push_back(-90 + 180.0 * t / p.theta_bins);
+        for (int b = 0; b <= p.bins; ++b) phi_edges.push_back(-180 + 360.0 * b / p.bins);
+        doc["theta_bins"] = p.theta_bins;
+        doc["theta_edges_deg"] = theta_edges;
+        doc["phi_edges_deg"] = phi_edges;
+    }
+    doc["complete"] = run.complete;
+    doc["results"] = std::move(results);
+    return doc;
 }
 
 }  // namespace loom::io
@@ -65,9 +89,16 @@ namespace loom::io {
 
 Sim2dFile read_sim2d_file(const std::filesystem::path& path) {
     const std::string where = path.string();
-    const nlohmann::json doc = read_json_document(path, "loom.sim2d/1");
+    const nlohmann::json doc = read_json_document(path, {"loom.sim2d/1", "loom.sim3d/1"});
 
     Sim2dFile file;
+    if (doc["schema"] == "loom.sim3d/1") {
+        file.theta_bins = field<int>(doc, "theta_bins", where);
+        if (file.theta_bins < 1 || file.theta_bins > 100000)
+            throw Error(
+                fmt::format("theta_bins = {} is outside [1, 100000]", file.theta_bins),
+                where);
+    }
     const nlohmann::json params = field<nlohmann::json>(doc, "params", where);
     file.thread_radius = field<double>(params, "thread_radius", where);
     file.eta = field<double>(params, "eta", where);
@@ -89,7 +120,23 @@ Sim2dFile read_sim2d_file(const std::filesystem::path& path) {
             r.fiber_radius = field<double>(j, "fiber_radius", at);
         r.theta_i_deg = field<double>(j, "theta_i_deg", at);
         r.sigma_a = field<double>(j, "sigma_a", at);
-        r.intensity = field<std::vector<double>>(j, "intensity", at);
+        if (file.theta_bins == 0) {
+            r.intensity = field<std::vector<double>>(j, "intensity", at);
+        } else {
+            auto rows = field<std::vector<std::vector<double>>>(j, "intensity", at);
+            if (int(rows.size()) != file.theta_bins)
+                throw Error(fmt::format("{} intensity rows, the file says {} theta bins",
+                                        rows.size(), file.theta_bins),
+                            at);
+            for (const auto& row : rows) {
+                if (int(row.size()) != file.bins)
+                    throw Error(
+                        fmt::format("an intensity row has {} bins, the file says {}",
+                                    row.size(), file.bins),
+                        at);
+                r.intensity.insert(r.intensity.end(), row.begin(), row.end());
+            }
+        }
         r.unscattered = optional_field(j, "unscattered", 0.0, at);
         r.absorbed = optional_field(j, "absorbed", 0.0, at);
         r.lost = optional_field(j, "lost", 0.0, at);
@@ -104,7 +151,7 @@ Sim2dFile read_sim2d_file(const std::filesystem::path& path) {
         if (!(r.sigma_a >= 0 && std::isfinite(r.sigma_a)))
             throw Error(fmt::format("sigma_a = {} is negative or not finite", r.sigma_a),
                         at);
-        if (int(r.intensity.size()) != file.bins)
+        if (file.theta_bins == 0 && int(r.intensity.size()) != file.bins)
             throw Error(fmt::format("{} intensity bins, the file says {}",
                                     r.intensity.size(), file.bins),
                         at);

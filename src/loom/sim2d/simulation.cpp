@@ -9,6 +9,7 @@
 #include <loom/core/parallel.h>
 #include <loom/core/progress.h>
 #include <loom/sim2d/circle_grid.h>
+#include <loom/sim2d/rough_tracer.h>
 #include <loom/sim2d/simulation.h>
 #include <loom/sim2d/tracer.h>
 
@@ -51,6 +52,21 @@ int bin_of(float dx, float dy, int bins) {
         (std::atan2(double(dy), double(dx)) + std::numbers::pi) / (2 * std::numbers::pi);
     return std::min(bins - 1, std::max(0, int(u * bins)));
 }
+
+/// The longitudinal bin of a unit direction whose component along the fibers is dz.
+int theta_bin_of(float dz, int bins) {
+    double u = (std::asin(std::clamp(double(dz), -1.0, 1.0)) + std::numbers::pi / 2)
+               / std::numbers::pi;
+    return std::min(bins - 1, std::max(0, int(u * bins)));
+}
+
+/// What the tally needs of a traced ray, from either tracer.
+struct Traced {
+    RayFate fate;
+    int bin;       ///< histogram bin (theta-major for the 3D trace)
+    float length;  ///< inside fibers, in 3D
+    int chords;
+};
 
 /// The cross-sections of one setting and their grids.
 struct Sections {
@@ -133,11 +149,21 @@ void Sim2dParams::validate() const {
     require(max_interactions >= 1 && max_interactions <= 100'000'000,
             fmt::format("max interactions {} must be in [1, 1e8]", max_interactions),
             where);
+    require(theta_bins >= 0 && theta_bins <= 100'000,
+            fmt::format("theta bins {} must be in [1, 1e5]", theta_bins), where);
+    require(double(bins) * std::max(1, theta_bins) * double(sigma_a.size()) <= 1e8,
+            "bins x theta bins x sigma_a values exceeds 1e8", where);
+    require(std::isfinite(roughness) && roughness >= 0 && roughness <= 1,
+            fmt::format("roughness {} must be in [0, 1]", roughness), where);
+    require(roughness == 0 || theta_bins > 0, "rough fibers need the 3D trace (sim3d)",
+            where);
 }
 
 Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
     p.validate();
-    const bool single = p.fibers == FiberSource::Single;
+    const bool rough = p.theta_bins > 0;
+    const bool single = p.fibers == FiberSource::Single && !rough;  // lobes: 2D only
+    const int hist_bins = p.bins * std::max(1, p.theta_bins);
     const std::size_t n_radii =
         p.fibers == FiberSource::Random ? p.fiber_radii.size() : 1;
     const std::size_t n_sigma = p.sigma_a.size();
@@ -145,7 +171,8 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
     const long long batches = (p.rays + k_rays_per_batch - 1) / k_rays_per_batch;
     const std::uint64_t units_per_setting =
         std::uint64_t(configs) * std::uint64_t(batches);
-    ProgressBar progress("sim2d", units_per_setting * n_radii * p.theta_i_deg.size());
+    ProgressBar progress(rough ? "sim3d" : "sim2d",
+                         units_per_setting * n_radii * p.theta_i_deg.size());
     auto stopped = [&] { return stop && stop->load(std::memory_order_relaxed); };
 
     Sim2dRun run;
@@ -159,11 +186,22 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
         for (std::size_t ti = 0; ti < p.theta_i_deg.size(); ++ti) {
             const double theta = p.theta_i_deg[ti] * std::numbers::pi / 180;
             const Optics optics(p.eta, theta);
-            std::vector<float> absorption(n_sigma);  // per unit 2D length
-            for (std::size_t s = 0; s < n_sigma; ++s)
-                absorption[s] = float(p.sigma_a[s] * optics.inv_cos_theta_t);
+            const RoughOptics rough_optics(p.eta, theta, p.roughness);
+            auto trace = [&](const CircleGrid& grid, float y, Rng& rng) {
+                if (!rough) {
+                    RayPath r = trace_ray(grid, optics, y, rng, p.max_interactions);
+                    return Traced{r.fate, bin_of(r.dx, r.dy, p.bins),
+                                  r.length * optics.inv_cos_theta_t, r.chords};
+                }
+                RoughRayPath r =
+                    trace_rough_ray(grid, rough_optics, y, rng, p.max_interactions);
+                return Traced{r.fate,
+                              theta_bin_of(r.dz, p.theta_bins) * p.bins
+                                  + bin_of(r.dx, r.dy, p.bins),
+                              r.length, r.chords};
+            };
             const std::uint64_t setting = ri * p.theta_i_deg.size() + ti;
-            tbb::enumerable_thread_specific<Tally> tallies(n_sigma, p.bins, single);
+            tbb::enumerable_thread_specific<Tally> tallies(n_sigma, hist_bins, single);
 
             parallel_for(units_per_setting, [&](std::uint64_t unit) {
                 if (stopped()) return;
@@ -180,24 +218,24 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
                               + 2 * R
                                     * float((double(k) + rng.uniform_double())
                                             / double(p.rays));
-                    RayPath path = trace_ray(grid, optics, y, rng, p.max_interactions);
+                    Traced path = trace(grid, y, rng);
                     ++tally.rays;
                     if (path.fate == RayFate::Unscattered) {
                         ++tally.unscattered;
                         if (!p.include_unscattered) continue;
                     }
-                    int bin = bin_of(path.dx, path.dy, p.bins);
+                    const int bin = path.bin;
                     int lobe = std::min(path.chords, k_lobes - 1);
                     for (std::size_t s = 0; s < n_sigma; ++s) {
-                        float w = absorption[s] > 0
-                                      ? std::exp(-absorption[s] * path.length)
+                        float w = p.sigma_a[s] > 0
+                                      ? std::exp(-float(p.sigma_a[s]) * path.length)
                                       : 1.0f;
                         std::uint64_t q = to_fixed(w);
                         if (path.fate == RayFate::Lost) {
                             tally.lost[s] += q;
                             continue;
                         }
-                        tally.hist[s * p.bins + bin] += q;
+                        tally.hist[s * hist_bins + bin] += q;
                         if (single)
                             tally.lobe_hist[(s * k_lobes + lobe) * p.bins + bin] += q;
                     }
@@ -205,23 +243,24 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
                 progress.advance();
             });
 
-            Tally total(n_sigma, p.bins, single);
+            Tally total(n_sigma, hist_bins, single);
             for (const Tally& t : tallies) total.add(t);
             if (total.rays == 0) break;
             if (total.rays < std::uint64_t(configs) * std::uint64_t(p.rays))
                 run.complete = false;
 
             const double n = double(total.rays);
-            const double per_bin =
-                1 / (k_fixed_scale * n * (2 * std::numbers::pi / p.bins));
+            const double per_bin = 1
+                                   / (k_fixed_scale * n * (2 * std::numbers::pi / p.bins)
+                                      * (rough ? std::numbers::pi / p.theta_bins : 1.0));
             for (std::size_t s = 0; s < n_sigma; ++s) {
                 Sim2dResult r;
                 if (p.fibers == FiberSource::Random) r.fiber_radius = p.fiber_radii[ri];
                 r.theta_i_deg = p.theta_i_deg[ti];
                 r.sigma_a = p.sigma_a[s];
-                r.intensity.resize(std::size_t(p.bins));
-                for (int b = 0; b < p.bins; ++b) {
-                    std::uint64_t h = total.hist[s * p.bins + b];
+                r.intensity.resize(std::size_t(hist_bins));
+                for (int b = 0; b < hist_bins; ++b) {
+                    std::uint64_t h = total.hist[s * hist_bins + b];
                     r.intensity[b] = double(h) * per_bin;
                     r.scattered += double(h) / k_fixed_scale / n;
                 }

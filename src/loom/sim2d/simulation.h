@@ -34,6 +34,10 @@ struct Sim2dParams {
     std::uint64_t seed = 0;
     bool include_unscattered = false;  ///< put unscattered rays into the phi = 0 bin
     int max_interactions = 1000;       ///< interface events before a ray counts as lost
+    /// > 0: the 3D trace through rough fibers (`loom sim3d`, trace_rough_ray), tallied in
+    /// theta_bins longitudinal bins over [-90, 90] degrees as well as in phi.
+    int theta_bins = 0;
+    double roughness = 0;  ///< GGX alpha of the fiber surfaces (3D trace only)
 
     /// Throws Error naming the first parameter out of range.
     void validate() const;
@@ -48,7 +52,9 @@ struct Sim2dResult {
     double theta_i_deg = 0;
     double sigma_a = 0;
     /// Energy per radian per incident ray; bin k covers [-pi + k 2pi/N, -pi + (k+1)
-    /// 2pi/N).
+    /// 2pi/N). For the 3D trace, energy per radian of phi and of theta_o per incident ray
+    /// in bins [theta bin][phi bin] (row-major), theta bin j covering [-pi/2 + j pi/M,
+    /// -pi/2 + (j+1) pi/M): summed over theta times pi/M it is the 2D distribution.
     std::vector<double> intensity;
     /// Single circle only: R, TT, TRT and higher orders, by internal chords.
     std::optional<std::array<std::vector<double>, 4>> lobes;
