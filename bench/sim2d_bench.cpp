@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <loom/sim2d/circle_grid.h>
+#include <loom/sim2d/rough_tracer.h>
 #include <loom/sim2d/tracer.h>
 
 namespace {
@@ -40,5 +41,35 @@ BENCHMARK(BM_Sim2dTrace)
     ->Arg(20)
     ->Arg(40)
     ->Arg(100);
+
+/// The 3D trace through rough fibers (loom sim3d) at the same packings, theta_i = 0;
+/// the second argument is the GGX roughness in thousandths.
+void BM_Sim3dTrace(benchmark::State& state) {
+    const double r = double(state.range(0)) / 10;
+    Rng pack_rng(7, 0);
+    sim2d::CrossSection cs = r >= 10
+                                 ? sim2d::single_circle(10)
+                                 : sim2d::random_packing({10, r, 0.05, 20000}, pack_rng);
+    sim2d::CircleGrid grid(cs);
+    sim2d::RoughOptics optics(1.55, 0, double(state.range(1)) / 1000);
+    Rng rng(1, 0);
+    long long interactions = 0, i = 0;
+    for (auto _ : state) {
+        float y = -10 + 20 * float((double(i++ % 1000003) + 0.5) / 1000003);
+        sim2d::RoughRayPath path = trace_rough_ray(grid, optics, y, rng, 1000);
+        interactions += path.chords;
+        benchmark::DoNotOptimize(path);
+    }
+    state.SetItemsProcessed(state.iterations());
+    state.counters["chords/ray"] = double(interactions) / double(state.iterations());
+}
+BENCHMARK(BM_Sim3dTrace)
+    ->Name("sim3d/trace/r/alpha")
+    ->Args({5, 100})
+    ->Args({10, 0})
+    ->Args({10, 100})
+    ->Args({20, 100})
+    ->Args({40, 100})
+    ->Args({100, 100});
 
 }  // namespace

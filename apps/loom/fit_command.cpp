@@ -69,7 +69,8 @@ std::vector<fit::TargetGroup> make_groups(const io::Sim2dFile& file, const FitAr
             g.sigma_a_guess = r.sigma_a * file.thread_radius * fill;
             groups.push_back(std::move(g));
         }
-        groups[it->second].angles.push_back({r.theta_i_deg, r.intensity});
+        groups[it->second].angles.push_back(
+            {r.theta_i_deg, r.intensity, file.theta_bins});
     }
     require(!groups.empty(), "no result of the target matches the selection",
             "--fiber-radius/--sigma-a/--theta-i");

@@ -183,3 +183,38 @@ TEST(Fitter, ModelFittedToTheNonAbsorbingSimulationConservesEnergy) {
 
 }  // namespace
 }  // namespace loom::fit
+
+namespace loom::fit {
+namespace {
+
+// sim3d targets: the longitudinal roughnesses alpha_p are fitted with the rest.
+TEST(Fitter, RecoversLongitudinalRoughnessFromASim3dCurve) {
+    const int theta_bins = 30;
+    // lambda_0..2, beta_0..2, sigma_a, alpha_0..2
+    const std::vector<double> truth = {0.15, 0.5, 0.3,  0.3,  0.2,
+                                       0.25, 0.6, 0.15, 0.35, 0.6};
+    std::vector<AzimuthalGeometry> g{AzimuthalGeometry(30, 1.55, 36, 100)};
+    std::vector<TargetSummary> s(1);
+    AzimuthalModel m(ModelKind::Thread, false, g, s, theta_bins);
+    TargetGroup group;
+    group.sigma_a_guess = 0.3;
+    group.angles.push_back({30, m.curve(std::span<const double>(truth), 0), theta_bins});
+    FitOptions o = options(ModelKind::Thread, false);
+    o.heights = 100;
+    o.adam.max_iterations = 3000;
+    std::vector<FitResult> r = fit_groups({group}, o);
+    ASSERT_EQ(r.size(), 1u);
+    EXPECT_LT(r[0].angles[0].relative_l2, 1e-2);
+    for (size_t i = 7; i < 10; ++i)
+        EXPECT_NEAR(r[0].values[i], truth[i], 0.1 * truth[i]) << r[0].parameters[i].name;
+    ASSERT_TRUE(r[0].thread);
+    EXPECT_DOUBLE_EQ(r[0].thread->beta_m[1], r[0].values[8]);
+    EXPECT_EQ(r[0].angles[0].theta_bins, theta_bins);
+
+    // Zhu baselines take azimuthal targets only.
+    o.model = ModelKind::ZhuLike;
+    EXPECT_THROW(fit_groups({group}, o), Error);
+}
+
+}  // namespace
+}  // namespace loom::fit

@@ -112,3 +112,56 @@ TEST(Models, ParsesNamesAndRejectsOthers) {
 
 }  // namespace
 }  // namespace loom::fit
+
+namespace loom::fit {
+namespace {
+
+AzimuthalModel make_3d_model(bool joint, std::vector<double> thetas, int theta_bins) {
+    std::vector<AzimuthalGeometry> g;
+    std::vector<TargetSummary> s;
+    for (double t : thetas) {
+        g.emplace_back(t, 1.55, 36, 40);
+        s.push_back({0.6, 0.3, 0.2});
+    }
+    return AzimuthalModel(ModelKind::Thread, joint, std::move(g), s, theta_bins);
+}
+
+TEST(Models, Sim3dCurvesFactorIntoLongitudinalAndAzimuthalParts) {
+    AzimuthalModel m3 = make_3d_model(false, {30}, 45);
+    AzimuthalModel m2 = make_model(ModelKind::Thread, false, {30});
+    ASSERT_EQ(m3.parameters().size(), m2.parameters().size() + 3);
+    EXPECT_EQ(m3.parameters().back().name, "alpha_2");
+    std::vector<double> x = {0.1, 0.5, 0.2, 0.4, 0.3, 0.6, 0.8, 0.2, 0.3, 0.5};
+    std::vector<double> c3 = m3.curve(std::span<const double>(x), 0);
+    ASSERT_EQ(c3.size(), 45u * 36u);
+    // Summed over theta_o the sim3d curve is the azimuthal one (of the same bins).
+    AzimuthalModel m2b = [&] {
+        std::vector<AzimuthalGeometry> g{AzimuthalGeometry(30, 1.55, 36, 40)};
+        std::vector<TargetSummary> s{{0.6, 0.3, 0.2}};
+        return AzimuthalModel(ModelKind::Thread, false, g, s);
+    }();
+    std::vector<double> x2(x.begin(), x.end() - 3);
+    std::vector<double> c2 = m2b.curve(std::span<const double>(x2), 0);
+    for (int k = 0; k < 36; ++k) {
+        double sum = 0;
+        for (int t = 0; t < 45; ++t) sum += c3[t * 36 + k] * Pi / 45;
+        EXPECT_NEAR(sum, c2[k], 2e-4 * c2[k]) << k;
+    }
+    // The longitudinal peak sits on the specular cone theta_o = -theta_i = -30 deg.
+    double best = 0;
+    int best_t = -1;
+    for (int t = 0; t < 45; ++t) {
+        double row = 0;
+        for (int k = 0; k < 36; ++k) row += c3[t * 36 + k];
+        if (row > best) best = row, best_t = t;
+    }
+    EXPECT_NEAR(-90 + (best_t + 0.5) * 4, -30, 4.0);
+}
+
+TEST(Models, Sim3dGradientsMatchFiniteDifferences) {
+    expect_gradients_match(make_3d_model(false, {20}, 18));
+    expect_gradients_match(make_3d_model(true, {0, 40}, 18));
+}
+
+}  // namespace
+}  // namespace loom::fit

@@ -28,22 +28,28 @@ struct Restart {
     double seconds = 0;
 };
 
-TargetSummary summarise(const FitTarget& t, double sigma_a_guess) {
-    const size_t n = t.intensity.size();
-    const double w = 2 * Pi / double(n);
+TargetSummary summarise(const FitTarget& t, size_t bins, double sigma_a_guess) {
+    const double w = 2 * Pi / double(bins);
+    const int rows = std::max(1, t.theta_bins);
+    const double row_width = t.theta_bins > 0 ? Pi / t.theta_bins : 1.0;
     TargetSummary s;
     s.sigma_a_guess = sigma_a_guess;
-    for (size_t k = 0; k < n; ++k) {
-        double phi = -Pi + (double(k) + 0.5) * w;
-        (std::abs(phi) < PiOver2 ? s.forward : s.back) += t.intensity[k] * w;
-    }
+    for (int r = 0; r < rows; ++r)
+        for (size_t k = 0; k < bins; ++k) {
+            double phi = -Pi + (double(k) + 0.5) * w;
+            (std::abs(phi) < PiOver2 ? s.forward : s.back) +=
+                t.intensity[size_t(r) * bins + k] * w * row_width;
+        }
     return s;
 }
 
-void check_target(const FitTarget& t, size_t bins) {
-    require(t.intensity.size() == bins && bins >= 4,
-            fmt::format("target at theta_i = {} has {} bins; expected {} (>= 4)",
-                        t.theta_i_deg, t.intensity.size(), bins),
+void check_target(const FitTarget& t, size_t bins, int theta_bins) {
+    require(t.theta_bins == theta_bins,
+            "targets mix sim2d and sim3d distributions (or theta bin counts)", "fit");
+    const size_t expected = bins * size_t(std::max(1, theta_bins));
+    require(t.intensity.size() == expected && bins >= 4,
+            fmt::format("target at theta_i = {} has {} bins; expected {} (>= 4 in phi)",
+                        t.theta_i_deg, t.intensity.size(), expected),
             "fit");
     double norm = 0;
     for (double v : t.intensity) {
@@ -69,6 +75,7 @@ double loss_and_gradient(const AzimuthalModel& model, const Job& job,
     for (size_t a = 0; a < job.targets.size(); ++a) {
         std::vector<D> m = model.curve(std::span<const D>(x), int(a));
         const std::vector<double>& t = job.targets[a]->intensity;
+        LOOM_DCHECK(m.size() == t.size());
         D sq = D(0);
         for (size_t j = 0; j < t.size(); ++j) sq += sqr(D(m[j] - D(t[j])));
         loss += sq / D(norms[a]);
@@ -82,6 +89,7 @@ AngleFit evaluate(const AzimuthalModel& model, int angle, const FitTarget& targe
                   std::span<const double> x) {
     AngleFit f;
     f.theta_i_deg = target.theta_i_deg;
+    f.theta_bins = target.theta_bins;
     f.curve = model.curve(x, angle);
     double sq = 0, norm = 0;
     for (size_t j = 0; j < f.curve.size(); ++j) {
@@ -108,12 +116,14 @@ std::vector<FitResult> fit_groups(const std::vector<TargetGroup>& groups,
         "fit");
 
     std::vector<Job> jobs;
-    const size_t bins = groups.front().angles.empty()
-                            ? 0
-                            : groups.front().angles.front().intensity.size();
+    const FitTarget* first =
+        groups.front().angles.empty() ? nullptr : &groups.front().angles.front();
+    const int theta_bins = first ? first->theta_bins : 0;
+    const size_t bins =
+        first ? first->intensity.size() / size_t(std::max(1, theta_bins)) : 0;
     for (size_t g = 0; g < groups.size(); ++g) {
         require(!groups[g].angles.empty(), "a target group has no angles", "fit");
-        for (const FitTarget& t : groups[g].angles) check_target(t, bins);
+        for (const FitTarget& t : groups[g].angles) check_target(t, bins, theta_bins);
         if (options.joint) {
             Job job{int(g), {}};
             for (const FitTarget& t : groups[g].angles) job.targets.push_back(&t);
@@ -134,13 +144,13 @@ std::vector<FitResult> fit_groups(const std::vector<TargetGroup>& groups,
         for (const FitTarget* t : jobs[i].targets) {
             geometries.emplace_back(t->theta_i_deg, options.eta, int(bins),
                                     options.heights);
-            summaries.push_back(summarise(*t, groups[jobs[i].group].sigma_a_guess));
+            summaries.push_back(summarise(*t, bins, groups[jobs[i].group].sigma_a_guess));
             double norm = 0;
             for (double v : t->intensity) norm += v * v;
             norms[i].push_back(norm);
         }
         models.emplace_back(options.model, options.joint, std::move(geometries),
-                            summaries);
+                            summaries, theta_bins);
         require(int(models.back().parameters().size()) <= MaxParameters,
                 "model has too many parameters", "fit");
     }

@@ -15,6 +15,8 @@ namespace loom::fit {
 struct FitTarget {
     double theta_i_deg = 0;
     std::vector<double> intensity;  ///< sim2d bin order, energy per radian per ray
+    /// > 0: a sim3d target, intensity [theta_o bin][phi bin] (Sim2dResult's layout).
+    int theta_bins = 0;
 };
 
 /// \brief Targets fitted with one parameter vector when the fit is joint: one thread
@@ -43,7 +45,8 @@ struct AngleFit {
     double theta_i_deg = 0;
     double relative_l2 = 0;     ///< ||model - target|| / ||target|| over the bins
     double max_abs = 0;         ///< max over bins of |model - target|
-    std::vector<double> curve;  ///< the model, sim2d bin order
+    std::vector<double> curve;  ///< the model, in the target's layout
+    int theta_bins = 0;         ///< > 0: curve is [theta_o][phi] (sim3d)
 };
 
 struct FitResult {
@@ -61,10 +64,11 @@ struct FitResult {
 };
 
 /// The largest parameter count a model may have (the width of the dual numbers).
-inline constexpr int MaxParameters = 12;
+inline constexpr int MaxParameters = 16;
 
 /// \brief Fits the model of \p options to every group (joint) or every target (per
-/// angle) of \p groups with Adam on the loss
+/// angle) of \p groups with Adam on the loss (over the phi bins, or the (theta_o, phi)
+/// bins of sim3d targets, which all targets must then share)
 ///   L = mean over angles of ||m - t||^2 / ||t||^2,
 /// exact gradients coming from the model evaluated on Dual numbers.
 ///

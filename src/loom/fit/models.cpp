@@ -44,12 +44,22 @@ double at_least(double x, double floor) {
 
 AzimuthalModel::AzimuthalModel(ModelKind kind, bool joint,
                                std::vector<AzimuthalGeometry> geometries,
-                               std::span<const TargetSummary> summaries)
-    : m_kind(kind), m_joint(joint), m_geometries(std::move(geometries)) {
+                               std::span<const TargetSummary> summaries, int theta_bins)
+    : m_kind(kind),
+      m_joint(joint),
+      m_theta_bins(theta_bins),
+      m_geometries(std::move(geometries)) {
     require(!m_geometries.empty() && summaries.size() == m_geometries.size(),
             "a model needs one target summary per incidence angle", "fit");
     require(joint || m_geometries.size() == 1,
             "a per-angle fit takes exactly one incidence angle", "fit");
+    require(theta_bins >= 0 && theta_bins <= 100000,
+            fmt::format("theta bins {} is outside [0, 100000]", theta_bins), "fit");
+    require(
+        theta_bins == 0 || kind == ModelKind::Thread,
+        "the zhu models fit azimuthal (sim2d) targets only; sim3d targets need --model "
+        "thread",
+        "fit");
     // Initial guesses: lobe energies split the targets' forward and back energy.
     double forward = 0, back = 0, sigma = 0, transmittance = 0;
     for (size_t i = 0; i < summaries.size(); ++i) {
@@ -90,6 +100,9 @@ AzimuthalModel::AzimuthalModel(ModelKind kind, bool joint,
             m_parameters.push_back(beta("beta_1", 0.6));
             m_parameters.push_back(beta("beta_2", 0.1));
             m_parameters.push_back(sigma_spec);
+            if (theta_bins > 0)
+                for (const char* name : {"alpha_0", "alpha_1", "alpha_2"})
+                    m_parameters.push_back(beta(name, 0.3));
             break;
         }
         case ModelKind::ZhuLike:
@@ -122,7 +135,7 @@ fiber::ThreadParams<double, 3> AzimuthalModel::thread_params(std::span<const dou
     }
     for (int p = 0; p < 3; ++p) {
         t.beta_n[p] = x[nl + p];
-        t.beta_m[p] = beta_m;
+        t.beta_m[p] = m_theta_bins > 0 ? x[nl + 4 + p] : beta_m;
     }
     t.sigma_a = Spectrum<double, 3>(x[nl + 3]);
     t.eta = m_geometries.front().eta;

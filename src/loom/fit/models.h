@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <span>
 #include <string>
@@ -50,17 +51,25 @@ struct TargetSummary {
 /// the thread's lambda_p follow eq. 5).
 class AzimuthalModel {
 public:
-    /// \param summaries one per geometry: initial guesses come from the targets.
+    /// \param summaries  one per geometry: initial guesses come from the targets.
+    /// \param theta_bins > 0 for sim3d targets: the curves are then [theta_o][phi] and
+    /// the
+    ///                   thread's longitudinal roughnesses alpha_0..2 are fitted too
+    ///                   (Thread model only).
     AzimuthalModel(ModelKind kind, bool joint, std::vector<AzimuthalGeometry> geometries,
-                   std::span<const TargetSummary> summaries);
+                   std::span<const TargetSummary> summaries, int theta_bins = 0);
 
     ModelKind kind() const { return m_kind; }
+    int theta_bins() const { return m_theta_bins; }
     bool joint() const { return m_joint; }
     const std::vector<ParameterSpec>& parameters() const { return m_parameters; }
     const std::vector<AzimuthalGeometry>& geometries() const { return m_geometries; }
 
     /// \brief The model's curve at geometry \p angle for parameter values \p x, in sim2d
     /// bin order, as energy per radian per incident ray (the unit of a sim2d histogram).
+    /// With theta bins, the sim3d layout and unit: [theta_o bin][phi bin], energy per
+    /// radian of phi and of theta_o, lobe p's azimuthal curve times its longitudinal
+    /// distribution M_p(theta_i, theta_o) cos theta_o averaged over each theta_o bin.
     ///
     /// On T = Dual<K> the curve carries exact derivatives with respect to whatever \p x
     /// carries: the bin integrals are computed in double together with their partial
@@ -75,6 +84,9 @@ public:
     fiber::ThreadParams<double, 3> thread_params(std::span<const double> x,
                                                  double beta_m = 0.3) const;
 
+    /// Gauss-Legendre points per theta_o bin in the longitudinal bin averages.
+    static constexpr int LongitudinalPoints = 4;
+
 private:
     /// value + sum_i partial_i (x_i - value(x_i)): a T with value \p value whose
     /// derivatives are those of x_i times partial_i. Exact for the chain rule.
@@ -86,13 +98,19 @@ private:
         return r;
     }
 
+    /// The thread's three lobes' curves (dphi order, bin masses).
     template <typename T>
-    std::vector<T> thread_curve(std::span<const T> x, const AzimuthalGeometry& g) const;
+    std::array<std::vector<T>, 3> thread_lobes(std::span<const T> x,
+                                               const AzimuthalGeometry& g) const;
+    /// Lobe p's longitudinal distribution averaged over each theta_o bin, per radian.
+    template <typename T>
+    std::vector<T> longitudinal_bins(const T& alpha, double theta_i_deg) const;
     template <typename T>
     std::vector<T> zhu_curve(std::span<const T> x, const AzimuthalGeometry& g) const;
 
     ModelKind m_kind;
     bool m_joint;
+    int m_theta_bins;
     std::vector<AzimuthalGeometry> m_geometries;
     std::vector<ParameterSpec> m_parameters;
 };
@@ -101,20 +119,39 @@ template <typename T>
 std::vector<T> AzimuthalModel::curve(std::span<const T> x, int angle) const {
     LOOM_DCHECK(x.size() == m_parameters.size());
     const AzimuthalGeometry& g = m_geometries[angle];
-    std::vector<T> dphi_curve =
-        m_kind == ModelKind::Thread ? thread_curve(x, g) : zhu_curve(x, g);
+    const T inv_width = T(1 / g.bin_width);
     // Masses in dphi bins become densities per radian in sim2d bins.
-    std::vector<T> out(dphi_curve.size());
-    for (int k = 0; k < g.bins; ++k)
-        out[k] = dphi_curve[fiber::sim2d_bin_to_dphi_bin(k, g.bins)] / T(g.bin_width);
+    auto to_sim2d = [&](const std::vector<T>& dphi_masses) {
+        std::vector<T> out(dphi_masses.size());
+        for (int k = 0; k < g.bins; ++k)
+            out[k] = dphi_masses[fiber::sim2d_bin_to_dphi_bin(k, g.bins)] * inv_width;
+        return out;
+    };
+    if (m_kind != ModelKind::Thread) return to_sim2d(zhu_curve(x, g));
+
+    std::array<std::vector<T>, 3> lobes = thread_lobes(x, g);
+    if (m_theta_bins == 0) {
+        for (int j = 0; j < g.bins; ++j) lobes[0][j] += lobes[1][j] + lobes[2][j];
+        return to_sim2d(lobes[0]);
+    }
+    std::vector<T> out(size_t(m_theta_bins) * size_t(g.bins), T(0));
+    const size_t alphas = x.size() - 3;  // alpha_0..2 are the last three parameters
+    for (int p = 0; p < 3; ++p) {
+        std::vector<T> phi = to_sim2d(lobes[p]);
+        std::vector<T> theta = longitudinal_bins(x[alphas + p], g.theta_i_deg);
+        for (int t = 0; t < m_theta_bins; ++t)
+            for (int k = 0; k < g.bins; ++k)
+                out[size_t(t) * g.bins + k] += theta[t] * phi[k];
+    }
     return out;
 }
 
 template <typename T>
-std::vector<T> AzimuthalModel::thread_curve(std::span<const T> x,
-                                            const AzimuthalGeometry& g) const {
+std::array<std::vector<T>, 3> AzimuthalModel::thread_lobes(
+    std::span<const T> x, const AzimuthalGeometry& g) const {
     using std::exp;
-    // Parameters: [lambda_0..2 | r0a r0b r0c r1a r2a r2b r2c], beta_0..2, sigma_a.
+    // Parameters: [lambda_0..2 | r0a r0b r0c r1a r2a r2b r2c], beta_0..2, sigma_a
+    // (, alpha_0..2).
     const int nl = m_joint ? 7 : 3;
     std::array<T, 3> lambda;
     if (m_joint) {
@@ -134,14 +171,41 @@ std::vector<T> AzimuthalModel::thread_curve(std::span<const T> x,
         tr[k] = exp(-sigma * g.chord[k]);
         dtr[k] = -g.chord[k] * tr[k];
     }
-    std::vector<T> out(g.bins, T(0));
+    std::array<std::vector<T>, 3> out;
     for (int p = 0; p < 3; ++p) {
         T s = fiber::azimuthal_scale(T(x[nl + p]));
         LobeMasses m = p == 0 ? logistic_lobe_masses(g, p, value_of(s), one, zero)
                               : logistic_lobe_masses(g, p, value_of(s), tr, dtr);
+        out[p].resize(g.bins);
         for (int j = 0; j < g.bins; ++j)
-            out[j] += lambda[p]
-                      * linearised(m.mass[j], m.d_scale[j], s, m.d_sigma_a[j], &sigma_a);
+            out[p][j] =
+                lambda[p]
+                * linearised(m.mass[j], m.d_scale[j], s, m.d_sigma_a[j], &sigma_a);
+    }
+    return out;
+}
+
+template <typename T>
+std::vector<T> AzimuthalModel::longitudinal_bins(const T& alpha,
+                                                 double theta_i_deg) const {
+    using std::cos, std::sin;
+    // 4-point Gauss-Legendre nodes and weights on [-1, 1].
+    static constexpr double nodes[LongitudinalPoints] = {
+        -0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+    static constexpr double weights[LongitudinalPoints] = {
+        0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+    const fiber::LongitudinalLobe<T> lobe(fiber::longitudinal_variance(alpha));
+    const double ti = radians(theta_i_deg), width = Pi / m_theta_bins;
+    const T sin_i = T(sin(ti)), cos_i = T(cos(ti));
+    std::vector<T> out(size_t(m_theta_bins), T(0));
+    for (int t = 0; t < m_theta_bins; ++t) {
+        const double mid = -PiOver2 + (t + 0.5) * width;
+        for (int q = 0; q < LongitudinalPoints; ++q) {
+            const double theta = mid + 0.5 * width * nodes[q];
+            // M(theta_i, theta_o) cos theta_o: energy per radian of theta_o.
+            out[t] += T(0.5 * weights[q] * cos(theta))
+                      * lobe.eval(cos_i, T(cos(theta)), sin_i, T(sin(theta)));
+        }
     }
     return out;
 }

@@ -41,11 +41,23 @@ ordered_json fit_to_json(const std::vector<fit::FitResult>& results,
                                             bound(r.parameters[i].hi)};
         }
         ordered_json angles = ordered_json::array();
-        for (const fit::AngleFit& a : r.angles)
+        for (const fit::AngleFit& a : r.angles) {
+            ordered_json curve;
+            if (a.theta_bins > 0) {
+                const size_t n = a.curve.size() / size_t(a.theta_bins);
+                curve = ordered_json::array();
+                for (size_t t = 0; t < size_t(a.theta_bins); ++t)
+                    curve.push_back(
+                        std::vector<double>(a.curve.begin() + long(t * n),
+                                            a.curve.begin() + long((t + 1) * n)));
+            } else {
+                curve = a.curve;
+            }
             angles.push_back({{"theta_i_deg", a.theta_i_deg},
                               {"relative_l2", a.relative_l2},
                               {"max_abs", a.max_abs},
-                              {"curve", a.curve}});
+                              {"curve", curve}});
+        }
         fits.push_back({{"fiber_radius",
                          g.fiber_radius ? ordered_json(*g.fiber_radius) : ordered_json()},
                         {"sigma_a", g.sigma_a},
