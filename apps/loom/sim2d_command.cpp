@@ -75,6 +75,10 @@ void plot(const std::string& json_path, const std::string& png,
 
 void run(Sim2dArgs& a) {
     sim2d::Sim2dParams params = make_params(a);
+    if (a.rough)
+        require(params.theta_bins >= 1,
+                fmt::format("{} theta bins: need at least 1", params.theta_bins),
+                "--theta-bins");
     if (params.fibers != sim2d::FiberSource::Random && a.configs_option->count() > 0)
         spdlog::warn(
             "--configs applies to random packings only; the cross-section is fixed");

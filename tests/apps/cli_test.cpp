@@ -116,6 +116,37 @@ TEST(Cli, Sim2dBadFlagsGiveOneLineAndExitCode2) {
     expect_one_line_error(run("sim2d --bins 0"), "bins");
 }
 
+TEST(Cli, Sim3dWritesThetaAndPhiAndIsReproducibleAcrossThreads) {
+    std::string args =
+        "sim3d --fibers random --fiber-radius 2 --configs 2 --rays 3000 --roughness 0.2 "
+        "--theta-bins 18 --theta-i 30 --sigma-a 0 --bins 36 --seed 4 -q";
+    CliRun one = run(args + " --threads 1"), two = run(args + " --threads 2");
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    EXPECT_EQ(one.out, two.out);
+    auto j = nlohmann::json::parse(one.out);
+    EXPECT_EQ(j["schema"], "loom.sim3d/1");
+    EXPECT_EQ(j["theta_bins"], 18);
+    EXPECT_EQ(j["params"]["roughness"], 0.2);
+    ASSERT_EQ(j["results"][0]["intensity"].size(), 18u);
+    EXPECT_EQ(j["results"][0]["intensity"][0].size(), 36u);
+    // Energy: what was tallied plus what missed every fiber is every ray (sigma_a = 0).
+    double tallied = 0;
+    for (const auto& row : j["results"][0]["intensity"])
+        for (double v : row)
+            tallied += v * (3.14159265358979 / 18) * (2 * 3.14159265358979 / 36);
+    EXPECT_NEAR(tallied + j["results"][0]["unscattered"].get<double>()
+                    + j["results"][0]["lost"].get<double>(),
+                1, 1e-6);
+}
+
+TEST(Cli, Sim3dBadFlagsGiveOneLineAndExitCode2) {
+    expect_one_line_error(run("sim3d --roughness 2"), "roughness");
+    expect_one_line_error(run("sim3d --roughness nan"), "roughness");
+    expect_one_line_error(run("sim3d --theta-bins 0"), "theta");
+    expect_one_line_error(run("sim3d --theta-bins 1000000"), "theta");
+    expect_one_line_error(run("sim2d --roughness 0.1"), "--roughness");
+}
+
 TEST(Cli, Sim2dCtrlCWritesWhatFinishedAndExits130) {
     auto path = std::filesystem::temp_directory_path()
                 / ("loom_cli_int_" + std::to_string(::getpid()) + ".json");

@@ -302,3 +302,42 @@ TEST(Sim2dRead, MalformedFilesThrowErrorsThatNameTheFile) {
 }
 
 }  // namespace loom::io
+
+namespace loom::io {
+namespace {
+
+TEST(Sim3dRead, RoughRunRoundTripsWithItsThetaBins) {
+    TempDir dir("sim3d_read");
+    sim2d::Sim2dParams p = single_params();
+    p.theta_bins = 12;
+    p.roughness = 0.2;
+    const sim2d::Sim2dRun run = sim2d::simulate(p);
+    const nlohmann::ordered_json doc = sim2d_to_json(p, "single", run);
+    EXPECT_EQ(doc["schema"], "loom.sim3d/1");
+    EXPECT_EQ(doc["theta_edges_deg"].size(), 13u);
+    EXPECT_EQ(doc["phi_edges_deg"].size(), 37u);
+    EXPECT_EQ(doc["results"][0]["intensity"].size(), 12u);     // theta rows
+    EXPECT_EQ(doc["results"][0]["intensity"][0].size(), 36u);  // phi bins
+    EXPECT_EQ(doc["params"]["roughness"], 0.2);
+    const Sim2dFile file = read_sim2d_file(dir.write("run3d.json", doc.dump()));
+    EXPECT_EQ(file.theta_bins, 12);
+    expect_same(file, p, run, 8);
+
+    // A row of the wrong length, or a missing row, names the file and the result.
+    for (int variant = 0; variant < 2; ++variant) {
+        nlohmann::json bad = nlohmann::json::parse(doc.dump());
+        if (variant == 0)
+            bad["results"][1]["intensity"][3].erase(0);
+        else
+            bad["results"][1]["intensity"].erase(0);
+        try {
+            read_sim2d_file(dir.write("bad3d.json", bad.dump()));
+            ADD_FAILURE() << "variant " << variant << " was accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(e.where().find("results[1]"), std::string::npos) << e.where();
+        }
+    }
+}
+
+}  // namespace
+}  // namespace loom::io
