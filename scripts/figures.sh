@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the documentation figures from fresh `loom` runs.
 #
-#   scripts/figures.sh sim2d|fit [--quick]
+#   scripts/figures.sh sim2d|fit|sim3d [--quick]
 #
 # sim2d: runs `loom sim2d` for the single circle and for random fiber packings (data in
 # out/figures/), then plots docs/figures/sim2d_fig{3,4,5}.png (Figs. 3-5 of the Xia et al.
@@ -14,7 +14,7 @@
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage="usage: scripts/figures.sh sim2d|fit [--quick]"
+usage="usage: scripts/figures.sh sim2d|fit|sim3d [--quick]"
 
 build_dir="$(realpath -m "${BUILD_DIR:-$root/build}")"
 loom="$build_dir/loom"
@@ -93,9 +93,32 @@ fit() {
     "${plot[@]}" table docs/fit_errors.md "${tables[@]}" >/dev/null
 }
 
+sim3d() {
+    local configs=${SIM3D_CONFIGS:-50} rays=1000000
+    if [[ "${1:-}" == "--quick" ]]; then
+        configs=$((configs / 10))
+        rays=$((rays / 10))
+    fi
+    [[ -x "$loom" ]] || { echo "figures: error: $loom not found (build Loom first)" >&2; exit 2; }
+    local rough=out/figures/sim3d_rough.json
+    mkdir -p out/figures docs/figures
+    if [[ -f "$rough" ]]; then
+        echo "figures: reusing $rough (delete it to simulate again)"
+    else
+        echo "figures: writing $rough"
+        "$loom" sim3d --fibers random --thread-radius 10 --fiber-radius 1 --gap 0.05 \
+            --attempts 20000 --configs "$configs" --rays "$rays" --sigma-a 0,0.05 \
+            --theta-i 0,30,60 --bins 360 --theta-bins 90 --roughness 0.1 --seed 3 --out "$rough"
+    fi
+    echo "figures: writing docs/figures/sim3d_fig10.png"
+    "$python" scripts/plot/sim3d.py fig10 docs/figures/sim3d_fig10.png "$rough" --sigma-a 0
+    echo "figures: fitting the thread model in theta and phi"
+    "$loom" fit --target "$rough" --sigma-a 0.05 --theta-i 30 --out out/figures/fit_sim3d.json
+}
+
 cd "$root"
 case "${1:-}" in
-    sim2d | fit)
+    sim2d | fit | sim3d)
         kind="$1"
         shift
         if (($# > 1)) || [[ $# -eq 1 && "$1" != "--quick" ]]; then
