@@ -152,11 +152,13 @@ void run(FitArgs& a) {
     if (!complete)
         spdlog::warn("interrupted: wrote the {} of {} fits that finished", results.size(),
                      n_fits);
-    if (!a.plot.empty() && !results.empty())
-        run_plot_script(
-            "fit.py",
-            fmt::format("curves {} {}", shell_quote(a.plot), shell_quote(json.path())),
-            "--plot " + a.plot);
+    if (!a.plot.empty() && !results.empty()) {
+        const bool sim3d = file.theta_bins > 0;  // 2D curves: sim3d.py draws them
+        run_plot_script(sim3d ? "sim3d.py" : "fit.py",
+                        fmt::format("{} {} {}", sim3d ? "fit" : "curves",
+                                    shell_quote(a.plot), shell_quote(json.path())),
+                        "--plot " + a.plot);
+    }
     if (!complete) throw Interrupted{};
 }
 

@@ -40,6 +40,13 @@ fiber radius present unless --sigma-a / --radius say otherwise; fig7 uses theta_
 its "target", found relative to the current directory first and then relative to the fit
 file's directory (table does not need it).
 
+A fit to a loom.sim3d/1 target (`loom fit --target` a sim3d file; thread model, with the
+longitudinal roughnesses alpha_0..2 among its parameters) has, per angle, a "curve" of M rows
+(theta_o bins from -90 up) of N phi values, in the layout and units of the sim3d result's
+"intensity". table lists such fits like any other (their errors are numbers); the plots
+refuse them with one line saying to use `scripts/plot/sim3d.py fit OUT.png FIT.json`, which
+draws them (`loom fit --plot` calls that for a sim3d target).
+
 Azimuth convention (docs/design.md): phi = 0 is straight through (forward), phi = +-180 deg
 straight back; bin k of N covers [-pi + k 2pi/N, -pi + (k+1) 2pi/N). Intensity is energy per
 radian per incident ray. Eq. 5 of the supplement gives a joint thread fit's scale factors:
@@ -180,17 +187,47 @@ def resolve_target(target: str, fit_path: str) -> str:
     raise PlotError(f"cannot find the target {target} of {fit_path}{where}")
 
 
+def is_2d_curve(value) -> bool:
+    """Whether an angle's "curve" is nested (a fit to a loom.sim3d/1 target: theta_o rows of
+    phi bins) rather than a flat list of phi bins."""
+    return isinstance(value, list) and bool(value) and isinstance(value[0], list)
+
+
+def has_2d_curves(doc: dict) -> bool:
+    """Whether any angle of a loom.fit/1 document has a nested curve (malformed parts are left
+    to the checks that read them)."""
+    for obj in doc.get("fits") or []:
+        angles = obj.get("angles") if isinstance(obj, dict) else None
+        for a in angles if isinstance(angles, list) else []:
+            if isinstance(a, dict) and is_2d_curve(a.get("curve")):
+                return True
+    return False
+
+
+def _curve(value, where: str) -> np.ndarray:
+    """An angle's curve: N finite numbers (phi bins), or for a sim3d target M rows (theta_o
+    bins) of N (an M x N array)."""
+    if not is_2d_curve(value):
+        return finite_curve(value, "curve", where)
+    rows = [finite_curve(row, f"curve[{j}]", where) for j, row in enumerate(value)]
+    if any(len(row) != len(rows[0]) for row in rows):
+        raise PlotError(f"the rows of curve must all have {len(rows[0])} values ({where})")
+    return np.array(rows)
+
+
 def _parse_angle(obj, where: str) -> tuple[float, float, float, np.ndarray]:
     need_fields(obj, "an angle", ("theta_i_deg", "relative_l2", "max_abs", "curve"), where)
     return (finite_number(obj["theta_i_deg"], "theta_i_deg", where),
             finite_number(obj["relative_l2"], "relative_l2", where),
             finite_number(obj["max_abs"], "max_abs", where),
-            finite_curve(obj["curve"], "curve", where))
+            _curve(obj["curve"], where))
 
 
 def _read_fit_file(path: str, targets: dict | None) -> tuple[list[Fit], bool, str, str]:
     """One loom.fit/1 file: (fits, complete, model, mode). With `targets` (a cache of read
-    sim2d files by path) every angle gets its simulated curve."""
+    sim2d files by path) every angle gets its simulated curve, and fits to a sim3d target (2D
+    curves) are an error; without, their curves are M x N arrays (table needs only the
+    errors)."""
     doc = read_json(path, SCHEMA)
     model, mode = doc.get("model"), doc.get("mode")
     if model not in MODELS:
@@ -203,7 +240,11 @@ def _read_fit_file(path: str, targets: dict | None) -> tuple[list[Fit], bool, st
         raise PlotError(f"missing 'fits' array ({path})")
     target = doc.get("target")
     if not isinstance(target, str) or not target:
-        raise PlotError(f"missing 'target' (the sim2d file the fits were made to) ({path})")
+        raise PlotError(f"missing 'target' (the sim2d or sim3d file the fits were made to) "
+                        f"({path})")
+    if targets is not None and has_2d_curves(doc):
+        raise PlotError(f"{path} holds fits to a loom.sim3d/1 target (curves over theta_o and "
+                        f"phi); plot them with `scripts/plot/sim3d.py fit OUT.png {path}`")
     sims = None
     if targets is not None:
         target_path = resolve_target(target, path)

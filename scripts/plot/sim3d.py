@@ -2,6 +2,7 @@
 """Plot `loom sim3d` results (schema loom.sim3d/1) as PNG figures.
 
     python3 scripts/plot/sim3d.py KIND OUT.png IN.json [IN2.json ...] [options]
+    python3 scripts/plot/sim3d.py fit OUT.png FIT.json [options]
 
 KIND is one of
   fig10  the scattered intensity over outgoing azimuth phi (x) and outgoing longitudinal
@@ -11,12 +12,19 @@ KIND is one of
         calls `fig10 OUT.png IN.json`);
   marginals  per result, two line plots: the azimuthal distribution (summed over theta_o,
         in the units of a loom.sim2d/1 curve, to set beside sim2d's) and the longitudinal
-        distribution (summed over phi), the cone dashed in the second.
+        distribution (summed over phi), the cone dashed in the second;
+  fit  a `loom fit` result (loom.fit/1) whose target is a loom.sim3d/1 file (`loom fit --plot`
+        calls `fit OUT.png FIT.json` for one): a row per fitted angle, titled with the fit's
+        relative L2 and its fitted alpha_0..2, of four panels: the simulated heat map, the
+        model's on the same colour scale, then the phi distributions (summed over theta_o)
+        and the theta_o distributions (summed over phi) of simulation (black) and model
+        (blue), the cone dashed in the last.
 
-Options: --sigma-a X, --theta-i X, --radius R (show only the results with this sigma_a,
-theta_i or fiber radius; default: every result), --log (the default) or --linear intensity
-scale. A log scale runs from LOG_RANGE (1e-4) x the panel's largest value to it; lower values,
-zeros included, take the colour at its floor.
+Options: --sigma-a X, --theta-i X, --radius R (show only the results, or fitted angles, with
+this sigma_a, theta_i or fiber radius; default: every one), --log (the default) or --linear
+intensity scale. A log scale runs from LOG_RANGE (1e-4) x the panel's largest value (fit: the
+larger of a row's two heat maps') to it; lower values, zeros included, take the colour at its
+floor.
 
 Panels are ordered by cross-section (the single circle or a given section, then the fiber
 radii), sigma_a and theta_i. When every (cross-section, sigma_a) holds the same two to four
@@ -38,20 +46,29 @@ normal to the fibers, and light reflected on the specular cone leaves at theta_o
 Summed over theta_o times the bin width (pi / M) a result is the sim2d azimuthal
 distribution; summed over phi times 2 pi / N, energy per radian of theta_o per incident ray.
 
+A loom.fit/1 file (schema: see fit.py; thread model) names its target, found relative to the
+current directory and then to the fit file's directory; each fitted angle is matched to the
+target's result of the same (fiber_radius, sigma_a, theta_i_deg), within 1e-9. For a sim3d
+target an angle's "curve" is laid out as a result's "intensity" (M rows of N values, the same
+units); a fit whose curves are flat (to a loom.sim2d/1 target) is plotted with
+`scripts/plot/fit.py curves`.
+
 Needs Debian 12's python3-matplotlib and python3-numpy. Bad input (a loom.sim2d/1 file
 included), no matching result or an unwritable output gives one line `plot: error: ...` on
-stderr and exit code 2.
+stderr and exit code 2; so do, for fit, a fit to a sim2d target, a target not found, an angle
+without its simulated result and a curve whose shape is not the target's.
 """
 
 import json
 import math
 import os
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))  # plot_common lives beside it
 # plot_common first: it exits with a `plot: error: ...` line when matplotlib or numpy is missing
+import plot_common  # noqa: E402
 from plot_common import (SIGMA_A, SIM2D_SCHEMA, THETA_I, X_LABEL, PlotError,  # noqa: E402
                          draw, finite_curve, finite_number, need_fields, new_parser,
                          phi_grid, radius_value, read_json, run, same, save_png,
@@ -61,6 +78,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import LogNorm, Normalize  # noqa: E402
 from matplotlib.ticker import FixedLocator, FuncFormatter, LogLocator, NullFormatter  # noqa: E402
 import numpy as np  # noqa: E402
+
+import fit as fit_files  # noqa: E402  (fit.py beside it: reading loom.fit/1 files)
 
 SCHEMA = "loom.sim3d/1"
 THETA_O = r"$\theta_\mathrm{o}$"
@@ -75,6 +94,14 @@ PAIRS_PER_ROW = 2  # marginals: results side by side, two plots each
 LOG_RANGE = 1e-4  # log scales show at most [LOG_RANGE * max, max] (line plots: 1.4 x max)
 EDGE_TOLERANCE = 1e-6  # deg: the first and last edges must be the schema's to this
 DPI = 150
+# the fit kind: a row of four panels per fitted angle
+ALPHAS = ("alpha_0", "alpha_1", "alpha_2")  # the thread model's longitudinal roughnesses
+FIT_WIDTH, FIT_ROW_HEIGHT = 17.0, 3.5  # inches
+FIT_WIDTH_RATIOS = (1.15, 1.15, 1.1, 0.85)  # the two heat maps, then the φ and θ_o plots
+FIT_SIM_STYLE = {"color": "black", "linewidth": 1.3, "zorder": 2}
+FIT_MODEL_STYLE = {"color": "tab:blue", "linewidth": 1.3, "zorder": 3}
+FIT_CONE_STYLE = {"color": "0.45", "linewidth": 1.0, "linestyle": (0, (4, 3)), "zorder": 1}
+FIT_MODEL_CLIP = 2.0  # line plots show a model curve up to this x the simulation's peak
 
 
 @dataclass(frozen=True)
@@ -353,26 +380,47 @@ def theta_axis(axis, major: float = 30, minor: float = 10) -> None:
     axis.set_ticks(np.arange(-90, 91, minor), minor=True)
 
 
+def map_norm(peak: float, log: bool) -> tuple:
+    """(norm, floor, colour-bar extend) of heat maps whose largest value is `peak` > 0: a log
+    scale over [LOG_RANGE * peak, peak] (lower values take its floor) or a linear one from 0."""
+    if log:
+        return LogNorm(LOG_RANGE * peak, peak), LOG_RANGE * peak, "min"
+    return Normalize(0, peak), None, "neither"
+
+
+def heat_map(ax, ds: Dataset, intensity: np.ndarray, norm, floor: float | None):
+    """The pcolormesh of one [θ_o][φ] intensity (values below `floor` shown at it)."""
+    values = intensity if floor is None else np.maximum(intensity, floor)
+    return ax.pcolormesh(ds.phi_edges, ds.theta_edges, values, cmap=COLORMAP, norm=norm,
+                         shading="flat", rasterized=True)
+
+
+def no_energy(ax) -> None:
+    """A black panel saying that nothing was scattered (everything absorbed, say)."""
+    ax.set_facecolor("black")
+    ax.text(0.5, 0.75, "no scattered energy", transform=ax.transAxes, ha="center",
+            va="center", color="white", fontsize=9)
+
+
 def draw_map(fig, ax, ds: Dataset, r: Result, log: bool, colorbar_label: str | None) -> None:
     """One heat map with its colour bar and the specular cone."""
     peak = float(r.intensity.max())
     if peak <= 0:  # everything absorbed, say: a black panel and no colour bar
-        ax.set_facecolor("black")
-        ax.text(0.5, 0.75, "no scattered energy", transform=ax.transAxes, ha="center",
-                va="center", color="white", fontsize=9)
+        no_energy(ax)
     else:
-        if log:
-            floor = LOG_RANGE * peak
-            norm, values, extend = LogNorm(floor, peak), np.maximum(r.intensity, floor), "min"
-        else:
-            norm, values, extend = Normalize(0, peak), r.intensity, "neither"
-        mesh = ax.pcolormesh(ds.phi_edges, ds.theta_edges, values, cmap=COLORMAP, norm=norm,
-                             shading="flat", rasterized=True)
+        norm, floor, extend = map_norm(peak, log)
+        mesh = heat_map(ax, ds, r.intensity, norm, floor)
         bar = fig.colorbar(mesh, ax=ax, extend=extend, pad=0.02, fraction=0.06, aspect=15)
         bar.ax.tick_params(labelsize=7)
         if colorbar_label:
             bar.set_label(colorbar_label, fontsize=7.5)
-    cone = -r.theta_i_deg
+    map_axes(ax, r.theta_i_deg)
+    ax.set_title(panel_title(r), fontsize=9.5)
+
+
+def map_axes(ax, theta_i_deg: float) -> None:
+    """A heat map's specular cone θ_o = -θ_i (dashed, labelled) and its φ and θ_o axes."""
+    cone = -theta_i_deg
     ax.axhline(cone, **CONE_STYLE)
     above = cone < 70  # the label on the side of the line with room for it
     ax.text(172, cone + (4 if above else -4), f"{THETA_O} = −{THETA_I}", color=CONE_COLOR,
@@ -385,7 +433,6 @@ def draw_map(fig, ax, ds: Dataset, r: Result, log: bool, colorbar_label: str | N
     ax.set_xticks(np.arange(-180, 181, 30), minor=True)
     theta_axis(ax.yaxis)
     ax.tick_params(labelsize=8)
-    ax.set_title(panel_title(r), fontsize=9.5)
 
 
 def plot_fig10(ds: Dataset, args):
@@ -500,10 +547,167 @@ def plot_marginals(ds: Dataset, args):
 
 
 # ---------------------------------------------------------------------------------------
+# The fit kind: a `loom fit` result against its sim3d target
+
+
+@dataclass(frozen=True)
+class FitRow:
+    """One fitted angle: the simulated result it was fitted to, the model's intensity
+    ([θ_o bin][φ bin], as a result's) and its fit's error, convergence and parameters."""
+
+    sim: Result
+    model: np.ndarray
+    relative_l2: float
+    converged: bool
+    parameters: dict[str, float]
+
+
+@dataclass(frozen=True)
+class FitPlot:
+    """A loom.fit/1 file's fitted angles, with its target's Dataset (`complete` false when
+    the fit or the simulation was a partial run)."""
+
+    ds: Dataset
+    rows: list[FitRow]
+    model: str
+    mode: str
+    target: str  # the sim3d file's path, as found
+
+
+def load_fit(path: str) -> FitPlot:
+    """A loom.fit/1 file of fits to a loom.sim3d/1 target, every angle matched to its result
+    there by (fiber_radius, sigma_a, theta_i) within fit.py's tolerance (1e-9)."""
+    fs = fit_files.load([path], with_targets=False)  # the fits, their 2D curves as arrays
+    _, model, mode = fs.files[0]
+    if not fs.fits:
+        raise PlotError(f"no fits in {path}")
+    if any(a.curve.ndim != 2 for f in fs.fits for a in f.angles):
+        raise PlotError(f"{path} holds fits to a {SIM2D_SCHEMA} target (curves over phi "
+                        f"only); plot them with `scripts/plot/fit.py curves OUT.png {path}`")
+    target = fit_files.resolve_target(fs.fits[0].target, path)
+    ds = load([target])
+    shape = (len(ds.theta_edges) - 1, len(ds.phi_edges) - 1)
+    rows = []
+    for f in fs.fits:
+        missing = [name for name in ALPHAS if name not in f.parameters]
+        if missing:
+            raise PlotError(f"the {f.model} {f.mode} fit lacks parameter"
+                            f"{'s' if len(missing) > 1 else ''} {', '.join(missing)} "
+                            f"({f.source})")
+        for a in f.angles:
+            key = plot_common.describe(f.fiber_radius, f.sigma_a, a.theta_i_deg)
+            found = [r for r in ds.results if fit_files.same(r.fiber_radius, f.fiber_radius)
+                     and fit_files.same(r.sigma_a, f.sigma_a)
+                     and fit_files.same(r.theta_i_deg, a.theta_i_deg)]
+            if not found:
+                raise PlotError(f"no simulated result for {key} in {target} (the target of "
+                                f"{path})")
+            if a.curve.shape != shape:
+                raise PlotError(f"the curve of {key} has {a.curve.shape[0]} x "
+                                f"{a.curve.shape[1]} bins (theta_o x phi), its target in "
+                                f"{target} {shape[0]} x {shape[1]} ({f.source})")
+            rows.append(FitRow(found[0], a.curve, a.relative_l2, f.converged, f.parameters))
+    return FitPlot(replace(ds, complete=ds.complete and fs.complete), rows, model, mode, target)
+
+
+def fit_row_title(row: FitRow) -> str:
+    """'r = 1, σa = 0.05, θi = 30°: relative L2 0.204; α0 = 0.382, α1 = 0.168, α2 = 0.24'."""
+    alphas = ", ".join(f"$\\alpha_{p}$ = {row.parameters[name]:.3g}"
+                       for p, name in enumerate(ALPHAS))
+    return (f"{panel_title(row.sim)}:   relative L2 {row.relative_l2:.3g}"
+            + ("" if row.converged else " (not converged)") + f";   fitted {alphas}")
+
+
+def plot_fit(args):
+    """A row per fitted angle: the simulated and the model heat maps on one colour scale,
+    then the φ and θ_o distributions of both."""
+    fp = load_fit(args.inputs[0])
+    if os.path.realpath(args.out) == os.path.realpath(fp.target):
+        raise PlotError(f"the output {args.out} is the fit's target")
+    ds = fp.ds
+    by_id = {id(row.sim): row for row in fp.rows}
+    rows = [by_id[id(r)] for r in select(replace(ds, results=[row.sim for row in fp.rows]),
+                                         args)]
+    fig = plt.figure(figsize=(FIT_WIDTH, FIT_ROW_HEIGHT * len(rows) + 0.75),
+                     layout="constrained")
+    subfigs = fig.subfigures(len(rows), 1, squeeze=False)[:, 0]
+    phi = 0.5 * (ds.phi_edges[:-1] + ds.phi_edges[1:])
+    theta = 0.5 * (ds.theta_edges[:-1] + ds.theta_edges[1:])
+    d_theta, d_phi = np.radians(np.diff(ds.theta_edges)), np.radians(np.diff(ds.phi_edges))
+    model_name = f"{fp.model} model"
+    for sub, row in zip(subfigs, rows):
+        r = row.sim
+        if len(rows) > 1:  # a frame tells the rows apart
+            sub.patch.set_edgecolor("0.8")
+            sub.patch.set_linewidth(1.0)
+        ax_sim, ax_model, ax_phi, ax_theta = sub.subplots(
+            1, 4, gridspec_kw={"width_ratios": FIT_WIDTH_RATIOS})
+        sub.suptitle(fit_row_title(row), fontsize=10.5)
+
+        # (1), (2): the heat maps, on the scale of the larger of the two peaks
+        peak = max(float(r.intensity.max()), float(row.model.max()))
+        for ax, intensity, title in ((ax_sim, r.intensity, "simulation"),
+                                     (ax_model, row.model, model_name)):
+            if peak > 0:
+                norm, floor, extend = map_norm(peak, args.log)
+                mesh = heat_map(ax, ds, intensity, norm, floor)
+            else:
+                no_energy(ax)
+            map_axes(ax, r.theta_i_deg)
+            ax.set_title(title, fontsize=9.5)
+            ax.set_xlabel(X_LABEL, fontsize=9)
+        if peak > 0:
+            bar = sub.colorbar(mesh, ax=[ax_sim, ax_model], extend=extend, pad=0.01,
+                               fraction=0.05, aspect=18)
+            bar.ax.tick_params(labelsize=7)
+            bar.set_label("intensity (per rad φ,\nper rad θo, per ray)", fontsize=7.5)
+        ax_sim.set_ylabel(f"{THETA_O} (deg)", fontsize=9)
+        ax_model.tick_params(labelleft=False)
+
+        # (3), (4): the marginals, the simulation in black and the model in blue
+        for ax, x, sim, model, width in (
+                (ax_phi, phi, d_theta @ r.intensity, d_theta @ row.model, d_phi),
+                (ax_theta, theta, r.intensity @ d_phi, row.model @ d_phi, d_theta)):
+            draw(ax, x, sim, args.log, **FIT_SIM_STYLE,
+                 label=f"simulation (total {float(sim @ width):.3g})")
+            draw(ax, x, model, args.log, **FIT_MODEL_STYLE,
+                 label=f"{model_name} (total {float(model @ width):.3g})")
+            sim_peak = float(sim.max())
+            shown = np.minimum(model, FIT_MODEL_CLIP * sim_peak) if sim_peak > 0 else model
+            curve_limits(ax, np.concatenate([sim, shown]), args.log)
+            ax.tick_params(labelsize=8)
+        phi_grid(ax_phi, 90, 30)
+        ax_phi.set_title("azimuthal distribution", fontsize=9.5)
+        ax_phi.set_xlabel(X_LABEL, fontsize=9)
+        ax_phi.set_ylabel("intensity (per rad φ per ray)", fontsize=9)
+        ax_phi.legend(loc="best", fontsize=7, framealpha=0.85, handlelength=1.8)
+        ax_theta.set_xlim(-90, 90)
+        theta_axis(ax_theta.xaxis)
+        ax_theta.axvline(-r.theta_i_deg, **FIT_CONE_STYLE, label=f"cone {THETA_O} = −{THETA_I}")
+        ax_theta.grid(True, which="major", color="0.9", linewidth=0.6)
+        ax_theta.set_axisbelow(True)
+        ax_theta.set_title("longitudinal distribution", fontsize=9.5)
+        ax_theta.set_xlabel(f"{THETA_O} (deg)", fontsize=9)
+        ax_theta.set_ylabel(f"intensity (per rad {THETA_O} per ray)", fontsize=9)
+        handles, labels = ax_theta.get_legend_handles_labels()
+        ax_theta.legend(handles[-1:], labels[-1:], loc="upper right", fontsize=7,
+                        framealpha=0.85, handlelength=1.8)
+    groups = [] if fp.mode == "joint" else rows  # a joint fit spans a group's angles
+    for row in rows if fp.mode == "joint" else []:
+        if not any(same_section(g.sim, row.sim) and same(g.sim.sigma_a, row.sim.sigma_a)
+                   for g in groups):
+            groups.append(row)
+    fits = "fit" if len(groups) == 1 else "fits"
+    what = f"The {model_name} ({fp.mode} {fits}) against the simulation"
+    fig.suptitle(figure_title(ds, [row.sim for row in rows], what, False), fontsize=13)
+    return fig
+
+
+# ---------------------------------------------------------------------------------------
 # Writing and the command line
 
 
-PLOTS = {"fig10": plot_fig10, "marginals": plot_marginals}
+PLOTS = {"fig10": plot_fig10, "marginals": plot_marginals, "fit": plot_fit}
 
 
 def parse_args(argv: list[str]):
@@ -514,9 +718,10 @@ def parse_args(argv: list[str]):
         kinds=PLOTS,
         kind_help="fig10 (a heat map of intensity over phi and theta_o per result), "
                   "marginals (per result, its phi distribution, as sim2d's, and its theta_o "
-                  "distribution)",
+                  "distribution), fit (a `loom fit` result against its sim3d target: per "
+                  "fitted angle both heat maps and both distributions)",
         out_metavar="OUT.png", out_help="the PNG to write",
-        inputs_help="loom.sim3d/1 files; their results are merged")
+        inputs_help="loom.sim3d/1 files, their results merged (fit: one loom.fit/1 file)")
     parser.add_argument("--sigma-a", type=float, metavar="X",
                         help="show only the results with this sigma_a (default: all)")
     parser.add_argument("--theta-i", type=float, metavar="X",
@@ -528,7 +733,7 @@ def parse_args(argv: list[str]):
     scale = parser.add_mutually_exclusive_group()
     scale.add_argument("--log", dest="log", action="store_true", default=True,
                        help=f"log intensity scale, down to {LOG_RANGE:g} x each panel's "
-                            "largest value (the default)")
+                            "(fit: each row's) largest value (the default)")
     scale.add_argument("--linear", dest="log", action="store_false",
                        help="linear intensity scale from 0")
     args = parser.parse_args(argv)
@@ -536,13 +741,18 @@ def parse_args(argv: list[str]):
         value = getattr(args, name)
         if value is not None and not math.isfinite(value):
             parser.error(f"--{name.replace('_', '-')} must be a finite number")
+    if args.kind == "fit" and len(args.inputs) != 1:
+        parser.error(f"fit plots one loom.fit/1 file, got {len(args.inputs)} inputs")
     return args
 
 
 def write_output(args) -> None:
     if any(os.path.realpath(args.out) == os.path.realpath(p) for p in args.inputs):
         raise PlotError(f"the output {args.out} is one of the input files")
-    save_png(PLOTS[args.kind](load(args.inputs), args), args.out, DPI)
+    if args.kind == "fit":  # its input is a fit file, which names the sim3d file
+        save_png(plot_fit(args), args.out, DPI)
+    else:
+        save_png(PLOTS[args.kind](load(args.inputs), args), args.out, DPI)
 
 
 def main(argv: list[str]) -> int:
