@@ -113,7 +113,8 @@ sim3d() {
     echo "figures: writing docs/figures/sim3d_fig10.png"
     "$python" scripts/plot/sim3d.py fig10 docs/figures/sim3d_fig10.png "$rough" --sigma-a 0
     echo "figures: fitting the thread model in theta and phi"
-    "$loom" fit --target "$rough" --sigma-a 0.05 --theta-i 30 --out out/figures/fit_sim3d.json
+    "$loom" fit --target "$rough" --sigma-a 0.05 --theta-i 30 --out out/figures/fit_sim3d.json \
+        --plot docs/figures/sim3d_fit.png
 }
 
 cd "$root"
