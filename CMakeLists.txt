@@ -42,6 +42,7 @@ add_subdirectory(src/loom/math)
 add_subdirectory(src/loom/fiber)
 add_subdirectory(src/loom/sim2d)
 add_subdirectory(src/loom/fit)
+add_subdirectory(src/loom/yarn)
 add_subdirectory(src/loom/io)
 add_subdirectory(apps/loom)
 

@@ -1,0 +1,63 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <loom/math/spectrum.h>
+
+namespace loom::yarn {
+
+/// \brief A weave draft reduced to what the yarn geometry needs: the interlacement
+/// (drawdown) and, per thread, colour, spacing and thickness.
+///
+/// Orientation: warp end i runs along y at x = i (end 0 at the left), weft pick j runs
+/// along x at y = j (pick 0 at the bottom, woven first). A Z (right-hand) twill's
+/// diagonal then rises to the right: warp_over(i, j) == warp_over(i + 1, j + 1).
+struct WeaveDraft {
+    int ends = 0;   ///< warp threads
+    int picks = 0;  ///< weft threads
+    /// [pick * ends + end]: 1 where the warp end lies over the pick (face side up).
+    std::vector<unsigned char> warp_over;
+    std::vector<RGB> warp_colors, weft_colors;  ///< per end / per pick, linear [0, 1]
+    /// Centre-to-centre spacing and diameter per thread, in millimetres.
+    std::vector<double> warp_spacing, warp_thickness, weft_spacing, weft_thickness;
+    std::string name;  ///< "plain", "twill:2/2", the WIF file's title, ...
+
+    bool over(int end, int pick) const {
+        return warp_over[std::size_t(pick) * ends + end];
+    }
+
+    /// Throws Error if the sizes disagree, a dimension is outside [1, 10000], or a
+    /// spacing or thickness is not positive and finite.
+    void validate() const;
+};
+
+/// The smallest tile (ends x picks) that the interlacement repeats with.
+struct Repeat {
+    int ends = 0, picks = 0;
+    /// The draft holds a whole number of repeats in both directions.
+    bool whole = true;
+};
+
+/// \brief The minimal periodic tile of the interlacement: the smallest p with column
+/// end == column end + p for every end that has a partner (and likewise rows). WIF files
+/// do not store it.
+Repeat minimal_repeat(const WeaveDraft& draft);
+
+/// \brief A built-in draft, one repeat, with white threads of spacing 1 mm and thickness
+/// 0.8 mm:
+///   plain;  basket (2/2 basket, or basket:N for N x N);
+///   twill:U/D[:z|:s] (U ends up, D down per pick, Z = right-hand (default) or S);
+///   satin:N[:M] (N-shaft warp-faced satin with move M, coprime with N, default 2 for 5,
+///   3 for 8, else the smallest valid move).
+/// Throws Error (where: "--pattern") for anything else.
+WeaveDraft builtin_draft(const std::string& spec);
+
+/// The sub-draft of \p repeat's size taken from the draft's lower-left corner.
+WeaveDraft crop(const WeaveDraft& draft, const Repeat& repeat);
+
+/// The drawdown as text, top pick first: 'X' where the warp is over, '.' where the weft
+/// is (for logs and tests).
+std::string drawdown_text(const WeaveDraft& draft);
+
+}  // namespace loom::yarn
