@@ -43,9 +43,17 @@ loom_test_suite(sim2d_slow_tests LABEL slow
     SOURCES sim2d/sim2d_slow_test.cpp
     LIBS loom_sim2d)
 
+loom_test_suite(yarn_slow_tests LABEL slow
+    SOURCES yarn/relax_slow_test.cpp
+    LIBS loom_yarn)
+
+loom_test_suite(yarn_tests LABEL fast
+    SOURCES yarn/plies_test.cpp yarn/relax_test.cpp yarn/weave_draft_test.cpp
+    LIBS loom_yarn)
+
 loom_test_suite(io_tests LABEL fast
     SOURCES io/circles_file_test.cpp io/fit_json_test.cpp io/sim2d_json_test.cpp
-            io/sim2d_read_test.cpp
+            io/sim2d_read_test.cpp io/wif_file_test.cpp
     LIBS loom_io)
 
 loom_test_suite(app_tests LABEL fast

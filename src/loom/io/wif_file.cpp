@@ -61,8 +61,12 @@ public:
                                  t));
             if (section.empty()) fail(line, "key=value before the first [SECTION]");
             std::string value = trim(t.substr(eq + 1));
-            // A trailing " ; comment" on a value.
-            if (std::size_t c = value.find(" ;"); c != std::string::npos)
+            // A trailing " ; comment" on a value (after the closing quote of a quoted
+            // one: Title="A ; B" keeps its text).
+            std::size_t from = 0;
+            if (!value.empty() && value.front() == '"')
+                from = std::min(value.find('"', 1), value.size());
+            if (std::size_t c = value.find(" ;", from); c != std::string::npos)
                 value = trim(value.substr(0, c));
             m_sections[section].push_back({upper(trim(t.substr(0, eq))), value, line});
         }
@@ -77,6 +81,11 @@ public:
     }
 
     bool has(const std::string& section) const { return m_sections.count(section) > 0; }
+    /// The section is present and holds at least one key=value line.
+    bool has_entries(const std::string& section) const {
+        auto it = m_sections.find(section);
+        return it != m_sections.end() && !it->second.empty();
+    }
     int line_of(const std::string& section) const {
         auto it = m_section_line.find(section);
         return it == m_section_line.end() ? 0 : it->second;
@@ -304,7 +313,10 @@ WifDocument read_wif_file(const std::filesystem::path& path) {
     Numbered threading = r.numbered("THREADING");
     if (threading.empty())
         throw Error("no [THREADING]: the file has no drawdown", r.file());
-    const bool has_lift = r.has("LIFTPLAN"), has_treadling = r.has("TREADLING");
+    // An empty section (some writers emit every section) is no data: an empty [LIFTPLAN]
+    // must not replace a [TREADLING].
+    const bool has_lift = r.has_entries("LIFTPLAN"),
+               has_treadling = r.has_entries("TREADLING");
     if (!has_lift && !has_treadling)
         throw Error("no [TREADLING] or [LIFTPLAN]: the file has no drawdown", r.file());
     if (has_lift && has_treadling)

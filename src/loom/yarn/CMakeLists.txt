@@ -1,4 +1,7 @@
 add_library(loom_yarn STATIC
+    patch.cpp        patch.h
+    plies.cpp        plies.h
+    relax.cpp        relax.h
     weave_draft.cpp  weave_draft.h
 )
-target_link_libraries(loom_yarn PUBLIC loom_math loom_core PRIVATE loom_warnings)
+target_link_libraries(loom_yarn PUBLIC loom_math loom_core Eigen3::Eigen PRIVATE loom_warnings)

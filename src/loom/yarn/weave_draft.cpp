@@ -23,8 +23,8 @@ WeaveDraft blank(int ends, int picks, std::string name) {
     d.weft_colors.assign(std::size_t(picks), RGB(1));
     d.warp_spacing.assign(std::size_t(ends), 1.0);
     d.weft_spacing.assign(std::size_t(picks), 1.0);
-    d.warp_thickness.assign(std::size_t(ends), 0.8);
-    d.weft_thickness.assign(std::size_t(picks), 0.8);
+    d.warp_thickness.assign(std::size_t(ends), 0.5);
+    d.weft_thickness.assign(std::size_t(picks), 0.5);
     return d;
 }
 

@@ -45,7 +45,8 @@ struct Repeat {
 Repeat minimal_repeat(const WeaveDraft& draft);
 
 /// \brief A built-in draft, one repeat, with white threads of spacing 1 mm and thickness
-/// 0.8 mm:
+/// 0.5 mm (round yarns interlace in a plain weave only if the spacing is at least sqrt(3)
+/// times their thickness):
 ///   plain;  basket (2/2 basket, or basket:N for N x N);
 ///   twill:U/D[:z|:s] (U ends up, D down per pick, Z = right-hand (default) or S);
 ///   satin:N[:M] (N-shaft warp-faced satin with move M, coprime with N, default 2 for 5,

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include <loom/math/spectrum.h>
+#include <loom/yarn/weave_draft.h>
+
+namespace loom::yarn {
+
+/// \brief One yarn of a periodic patch: a closed-up polyline whose last point continues
+/// into the first point translated by \c period (the yarn leaving the patch goes on as
+/// its translated copy).
+struct PatchYarn {
+    bool warp = true;  ///< warp yarns run along y, weft yarns along x
+    int thread = 0;    ///< end (warp) or pick (weft) index in the draft
+    RGB color{1};
+    double radius = 0;                    ///< mm
+    std::vector<Eigen::Vector3d> points;  ///< centerline nodes, mm
+    Eigen::Vector3d period;               ///< lattice translation along the yarn
+};
+
+/// A periodic patch of woven yarns: tiles the plane with lattice vectors a and b.
+struct Patch {
+    Eigen::Vector3d lattice_a, lattice_b;  ///< along the weft (x) and the warp (y), mm
+    std::vector<PatchYarn> yarns;          ///< warp yarns first, then weft yarns
+};
+
+/// How the initial patch is laid out.
+struct PatchLayout {
+    int ends = 0, picks = 0;     ///< patch size in threads (0: the draft's size)
+    int nodes_per_crossing = 8;  ///< centerline nodes between two crossings
+    /// Height of a yarn above / below the cloth mid-plane where it crosses over / under,
+    /// as a fraction of the sum of the two crossing yarns' radii over two (1: touching).
+    double crimp = 1.0;
+};
+
+/// \brief The initial patch of \p draft (tiled to the requested size): warp end i at
+/// x = its cumulative spacing, pick j at y likewise, each yarn a smooth curve that passes
+/// over or under every crossing per the drawdown, at height +-crimp (r_warp + r_weft) /
+/// 2; yarn radius half the thread's thickness. Throws Error for sizes outside [1, 512].
+Patch initial_patch(const WeaveDraft& draft, const PatchLayout& layout);
+
+}  // namespace loom::yarn

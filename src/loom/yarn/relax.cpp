@@ -1,0 +1,372 @@
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <deque>
+
+#include <fmt/format.h>
+
+#include <loom/core/error.h>
+#include <loom/math/autodiff.h>
+#include <loom/yarn/relax.h>
+
+namespace loom::yarn {
+
+namespace {
+
+using V3 = Eigen::Vector3d;
+
+/// Node k of yarn y, or its neighbour beyond either end (the translated copy).
+V3 node(const PatchYarn& y, long k) {
+    const long n = long(y.points.size());
+    if (k < 0) return y.points[std::size_t(k + n)] - y.period;
+    if (k >= n) return y.points[std::size_t(k - n)] + y.period;
+    return y.points[std::size_t(k)];
+}
+
+/// Offset into the flat variable vector of every yarn's first node.
+std::vector<std::size_t> offsets(const Patch& p) {
+    std::vector<std::size_t> o;
+    std::size_t n = 0;
+    for (const PatchYarn& y : p.yarns) {
+        o.push_back(n);
+        n += 3 * y.points.size();
+    }
+    o.push_back(n);
+    return o;
+}
+
+/// Discrete-rod bending energy k |kappa b|^2 / l_bar at a node, on any scalar.
+template <typename T>
+T bending(const Eigen::Matrix<T, 3, 1>& a, const Eigen::Matrix<T, 3, 1>& b,
+          const Eigen::Matrix<T, 3, 1>& c, double k, double l_bar) {
+    Eigen::Matrix<T, 3, 1> e0 = b - a, e1 = c - b;
+    T denom = e0.norm() * e1.norm() + e0.dot(e1);
+    Eigen::Matrix<T, 3, 1> kb = e0.cross(e1) * (T(2) / denom);
+    return T(k / l_bar) * kb.squaredNorm();
+}
+
+/// The minimum-image difference a - b in the patch's (axis-aligned) lattice.
+V3 minimum_image(V3 d, const Patch& p) {
+    const double lx = p.lattice_a.x(), ly = p.lattice_b.y();
+    d.x() -= lx * std::round(d.x() / lx);
+    d.y() -= ly * std::round(d.y() / ly);
+    return d;
+}
+
+/// Every node with its yarn index, for the contact search.
+struct NodeRef {
+    int yarn;
+    int index;
+};
+
+/// Calls visit(a, b) once for every pair of nodes of different yarns whose minimum-image
+/// distance in the plane may be below \p reach: a periodic grid over the patch.
+template <typename Visit>
+void near_pairs(const Patch& p, double reach, const Visit& visit) {
+    const double lx = p.lattice_a.x(), ly = p.lattice_b.y();
+    const int nx = std::max(1, int(lx / reach)), ny = std::max(1, int(ly / reach));
+    std::vector<std::vector<NodeRef>> cells(std::size_t(nx) * ny);
+    auto cell_of = [&](const V3& q, int& cx, int& cy) {
+        double ux = q.x() / lx - std::floor(q.x() / lx),
+               uy = q.y() / ly - std::floor(q.y() / ly);
+        cx = std::min(nx - 1, int(ux * nx));
+        cy = std::min(ny - 1, int(uy * ny));
+    };
+    for (int y = 0; y < int(p.yarns.size()); ++y)
+        for (int k = 0; k < int(p.yarns[y].points.size()); ++k) {
+            int cx, cy;
+            cell_of(p.yarns[y].points[k], cx, cy);
+            cells[std::size_t(cy) * nx + cx].push_back({y, k});
+        }
+    // Neighbouring cells (wrapped); with fewer than 3 cells in a direction each distinct
+    // cell is visited once.
+    for (int cy = 0; cy < ny; ++cy)
+        for (int cx = 0; cx < nx; ++cx) {
+            const auto& here = cells[std::size_t(cy) * nx + cx];
+            std::vector<int> seen;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    int ox = ((cx + dx) % nx + nx) % nx, oy = ((cy + dy) % ny + ny) % ny;
+                    int id = oy * nx + ox;
+                    if (std::find(seen.begin(), seen.end(), id) != seen.end()) continue;
+                    seen.push_back(id);
+                    if (id < cy * nx + cx) continue;  // each cell pair once
+                    const auto& there = cells[std::size_t(id)];
+                    for (std::size_t i = 0; i < here.size(); ++i)
+                        for (std::size_t j = (id == cy * nx + cx ? i + 1 : 0);
+                             j < there.size(); ++j)
+                            if (here[i].yarn != there[j].yarn) visit(here[i], there[j]);
+                }
+        }
+}
+
+/// Parameters (s, t) of the closest points p0 + s (p1 - p0), q0 + t (q1 - q0) of two
+/// segments (clamped, after Lumelsky 1985).
+std::pair<double, double> closest_parameters(const V3& p0, const V3& p1, const V3& q0,
+                                             const V3& q1) {
+    V3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+    double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+    double s = 0, t = 0;
+    double c = d1.dot(r), b = d1.dot(d2), denom = a * e - b * b;
+    s = denom > 1e-15 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+    t = (b * s + f) / e;
+    if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+    } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+    }
+    return {s, t};
+}
+
+double segment_distance(const V3& p0, const V3& p1, const V3& q0, const V3& q1) {
+    auto [s, t] = closest_parameters(p0, p1, q0, q1);
+    return ((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t)).norm();
+}
+
+void check(const RelaxParams& p) {
+    auto ok = [](double x, double lo, double hi) {
+        return std::isfinite(x) && x >= lo && x <= hi;
+    };
+    require(ok(p.stretch, 1e-9, 1e9),
+            fmt::format("stretch stiffness {} must be in (0, 1e9]", p.stretch), "relax");
+    require(ok(p.bend, 0, 1e9),
+            fmt::format("bending stiffness {} must be in [0, 1e9]", p.bend), "relax");
+    require(ok(p.contact, 1e-9, 1e12),
+            fmt::format("contact stiffness {} must be in (0, 1e12]", p.contact), "relax");
+    require(ok(p.contact_margin, 0, 0.5), "contact margin must be in [0, 0.5]", "relax");
+    require(ok(p.plane, 0, 1e9), "mid-plane stiffness must be in [0, 1e9]", "relax");
+    require(ok(p.contraction, 0.5, 1.5),
+            fmt::format("contraction {} must be in [0.5, 1.5]", p.contraction), "relax");
+    require(p.max_iterations >= 1 && p.max_iterations <= 10000000,
+            "iterations must be in [1, 1e7]", "relax");
+    require(ok(p.tolerance, 0, 1), "tolerance must be in [0, 1]", "relax");
+    require(p.history >= 1 && p.history <= 100, "L-BFGS history must be in [1, 100]",
+            "relax");
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> segment_lengths(const Patch& p) {
+    std::vector<std::vector<double>> out;
+    for (const PatchYarn& y : p.yarns) {
+        std::vector<double> l(y.points.size());
+        for (long k = 0; k < long(y.points.size()); ++k)
+            l[std::size_t(k)] = (node(y, k + 1) - node(y, k)).norm();
+        out.push_back(std::move(l));
+    }
+    return out;
+}
+
+double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest,
+                    const RelaxParams& params, std::vector<double>* grad) {
+    const std::vector<std::size_t> off = offsets(p);
+    if (grad) grad->assign(off.back(), 0.0);
+    auto add = [&](int yarn, long k, const V3& g) {
+        if (!grad) return;
+        const long n = long(p.yarns[std::size_t(yarn)].points.size());
+        const std::size_t i = off[std::size_t(yarn)] + 3 * std::size_t(((k % n) + n) % n);
+        for (int c = 0; c < 3; ++c) (*grad)[i + std::size_t(c)] += g[c];
+    };
+    double energy = 0;
+    for (int yi = 0; yi < int(p.yarns.size()); ++yi) {
+        const PatchYarn& y = p.yarns[std::size_t(yi)];
+        const long n = long(y.points.size());
+        for (long k = 0; k < n; ++k) {
+            // Stretching of segment k -> k + 1.
+            const double l0 = rest[std::size_t(yi)][std::size_t(k)] * params.contraction;
+            V3 e = node(y, k + 1) - node(y, k);
+            double l = e.norm(), strain = l / l0 - 1;
+            energy += params.stretch * l0 * strain * strain;
+            V3 g = e * (2 * params.stretch * strain / l);
+            add(yi, k + 1, g);
+            add(yi, k, -g);
+            // Bending at node k, exact gradient by forward-mode dual numbers.
+            if (params.bend > 0) {
+                const double l_bar =
+                    0.5 * params.contraction
+                    * (rest[std::size_t(yi)][std::size_t((k + n - 1) % n)]
+                       + rest[std::size_t(yi)][std::size_t(k)]);
+                V3 a = node(y, k - 1), b = node(y, k), c = node(y, k + 1);
+                using D = Dual<9>;
+                Eigen::Matrix<D, 3, 1> da, db, dc;
+                for (int i = 0; i < 3; ++i) {
+                    da[i] = make_variable<9>(a[i], i);
+                    db[i] = make_variable<9>(b[i], 3 + i);
+                    dc[i] = make_variable<9>(c[i], 6 + i);
+                }
+                D eb = bending(da, db, dc, params.bend, l_bar);
+                energy += eb.value();
+                add(yi, k - 1, eb.derivatives().segment<3>(0));
+                add(yi, k, eb.derivatives().segment<3>(3));
+                add(yi, k + 1, eb.derivatives().segment<3>(6));
+            }
+        }
+    }
+    // The mid-plane spring on each yarn's mean height.
+    for (int yi = 0; yi < int(p.yarns.size()) && params.plane > 0; ++yi) {
+        const PatchYarn& y = p.yarns[std::size_t(yi)];
+        double mean = 0;
+        for (const V3& q : y.points) mean += q.z() / double(y.points.size());
+        energy += params.plane * double(y.points.size()) * mean * mean;
+        for (long k = 0; k < long(y.points.size()); ++k)
+            add(yi, k, V3(0, 0, 2 * params.plane * mean));
+    }
+    // Contact between segments of different yarns: a cubic penalty on how far their
+    // centerlines come inside (1 + margin)(r_a + r_b), at the closest points (whose
+    // derivative with respect to the end points is the distance gradient shared by the
+    // closest-point weights).
+    double max_radius = 0, max_segment = 0;
+    for (std::size_t yi = 0; yi < p.yarns.size(); ++yi) {
+        max_radius = std::max(max_radius, p.yarns[yi].radius);
+        for (double l : rest[yi]) max_segment = std::max(max_segment, l);
+    }
+    const double reach = 2 * max_radius * (1 + params.contact_margin) + 2 * max_segment;
+    near_pairs(p, reach, [&](const NodeRef& a, const NodeRef& b) {
+        const PatchYarn &ya = p.yarns[std::size_t(a.yarn)],
+                        &yb = p.yarns[std::size_t(b.yarn)];
+        const V3 p0 = node(ya, a.index), p1 = node(ya, a.index + 1);
+        V3 q0 = node(yb, b.index), q1 = node(yb, b.index + 1);
+        const V3 shift = minimum_image(q0 - p0, p) - (q0 - p0);
+        q0 += shift;
+        q1 += shift;
+        auto [s, t] = closest_parameters(p0, p1, q0, q1);
+        V3 d = (p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t);
+        double dist = d.norm();
+        double delta = (ya.radius + yb.radius) * (1 + params.contact_margin) - dist;
+        if (delta <= 0 || dist <= 0) return;
+        energy += params.contact * delta * delta * delta / 3;
+        V3 g =
+            d * (-params.contact * delta * delta / dist);  // d energy / d closest point
+        add(a.yarn, a.index, g * (1 - s));
+        add(a.yarn, a.index + 1, g * s);
+        add(b.yarn, b.index, -g * (1 - t));
+        add(b.yarn, b.index + 1, -g * t);
+    });
+    return energy;
+}
+
+RelaxReport relax(Patch& p, const RelaxParams& params, const std::atomic<bool>* stop) {
+    check(params);
+    const std::vector<std::vector<double>> rest = segment_lengths(p);
+    const std::vector<std::size_t> off = offsets(p);
+    const std::size_t n = off.back();
+    auto to_vector = [&](const Patch& q) {
+        Eigen::VectorXd x(static_cast<Eigen::Index>(n));
+        for (std::size_t y = 0; y < q.yarns.size(); ++y)
+            for (std::size_t k = 0; k < q.yarns[y].points.size(); ++k)
+                x.segment<3>(long(off[y] + 3 * k)) = q.yarns[y].points[k];
+        return x;
+    };
+    auto from_vector = [&](const Eigen::VectorXd& x, Patch& q) {
+        for (std::size_t y = 0; y < q.yarns.size(); ++y)
+            for (std::size_t k = 0; k < q.yarns[y].points.size(); ++k)
+                q.yarns[y].points[k] = x.segment<3>(long(off[y] + 3 * k));
+    };
+    Patch trial = p;
+    std::vector<double> gbuf;
+    auto evaluate = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+        from_vector(x, trial);
+        double e = patch_energy(trial, rest, params, &gbuf);
+        g = Eigen::Map<Eigen::VectorXd>(gbuf.data(), long(n));
+        return e;
+    };
+
+    RelaxReport report;
+    Eigen::VectorXd x = to_vector(p), g, x_new, g_new;
+    double e = evaluate(x, g);
+    report.initial_energy = e;
+    std::deque<std::pair<Eigen::VectorXd, Eigen::VectorXd>> memory;  // (s, y)
+    const double force_tolerance = params.tolerance * params.stretch;
+    for (int it = 0; it < params.max_iterations; ++it) {
+        report.residual = g.lpNorm<Eigen::Infinity>();
+        if (report.residual <= force_tolerance) {
+            report.converged = true;
+            break;
+        }
+        if (stop && stop->load(std::memory_order_relaxed)) break;
+        // Two-loop recursion: d = -H g.
+        Eigen::VectorXd q = g;
+        std::vector<double> alpha(memory.size());
+        for (std::size_t i = memory.size(); i-- > 0;) {
+            const auto& [s, y] = memory[i];
+            alpha[i] = s.dot(q) / y.dot(s);
+            q -= alpha[i] * y;
+        }
+        if (!memory.empty()) {
+            const auto& [s, y] = memory.back();
+            q *= s.dot(y) / y.dot(y);
+        } else {
+            q *= 1e-3 / std::max(report.residual, 1e-12);  // a small first step
+        }
+        for (std::size_t i = 0; i < memory.size(); ++i) {
+            const auto& [s, y] = memory[i];
+            double beta = y.dot(q) / y.dot(s);
+            q += s * (alpha[i] - beta);
+        }
+        Eigen::VectorXd d = -q;
+        double slope = g.dot(d);
+        if (!(slope < 0)) {  // not a descent direction: restart from steepest descent
+            memory.clear();
+            d = -g * (1e-3 / std::max(report.residual, 1e-12));
+            slope = g.dot(d);
+        }
+        // Armijo backtracking.
+        double step = 1;
+        bool accepted = false;
+        for (int tries = 0; tries < 40; ++tries, step *= 0.5) {
+            x_new = x + step * d;
+            double e_new = evaluate(x_new, g_new);
+            if (std::isfinite(e_new) && e_new <= e + 1e-4 * step * slope) {
+                Eigen::VectorXd s = x_new - x, yv = g_new - g;
+                if (s.dot(yv) > 1e-16 * s.squaredNorm()) {
+                    memory.emplace_back(std::move(s), std::move(yv));
+                    if (int(memory.size()) > params.history) memory.pop_front();
+                }
+                x = x_new;
+                g = g_new;
+                e = e_new;
+                accepted = true;
+                break;
+            }
+        }
+        report.iterations = it + 1;
+        if (!accepted) {
+            if (memory.empty()) break;  // no progress even along the gradient: done
+            memory.clear();
+            continue;
+        }
+        report.energies.push_back(e);
+    }
+    report.energy = e;
+    report.residual = g.lpNorm<Eigen::Infinity>();
+    report.converged = report.converged || report.residual <= force_tolerance;
+    from_vector(x, p);
+    return report;
+}
+
+double min_clearance(const Patch& p) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < p.yarns.size(); ++a)
+        for (std::size_t b = a + 1; b < p.yarns.size(); ++b) {
+            const PatchYarn &ya = p.yarns[a], &yb = p.yarns[b];
+            const double sum = ya.radius + yb.radius;
+            for (long i = 0; i < long(ya.points.size()); ++i) {
+                V3 p0 = node(ya, i), p1 = node(ya, i + 1);
+                for (long j = 0; j < long(yb.points.size()); ++j) {
+                    V3 q0 = node(yb, j), q1 = node(yb, j + 1);
+                    // Shift yb's segment to its image nearest ya's.
+                    V3 shift = minimum_image(q0 - p0, p) - (q0 - p0);
+                    if ((p0 - q0 - shift).norm()
+                        > 4 * sum + (p1 - p0).norm() + (q1 - q0).norm())
+                        continue;
+                    best = std::min(
+                        best, segment_distance(p0, p1, q0 + shift, q1 + shift) / sum);
+                }
+            }
+        }
+    return best;
+}
+
+}  // namespace loom::yarn

@@ -1,0 +1,62 @@
+#pragma once
+
+#include <atomic>
+#include <vector>
+
+#include <loom/yarn/patch.h>
+
+namespace loom::yarn {
+
+/// \brief Material and solver settings of the yarn relaxation (after Leaf et al. 2018).
+/// Energies are in units of the stretching stiffness times mm.
+struct RelaxParams {
+    double stretch = 1.0;  ///< k_s: E = k_s l0 (l / l0 - 1)^2 per segment
+    double bend = 0.05;    ///< k_b: E = k_b |kappa b|^2 / l_bar per node (mm^2)
+    /// k_c: E = k_c delta^2 / 2 per pair of segments of different yarns whose centerlines
+    /// come delta inside (1 + margin)(r_a + r_b)
+    double contact = 3000;
+    double contact_margin = 0.01;  ///< contact starts at (1 + margin)(r_a + r_b)
+    double contraction = 0.9;      ///< rest length / initial length: the weaving tension
+    /// k_p: E = k_p n zbar^2 per yarn of n nodes and mean height zbar. A periodic patch
+    /// of a free sheet has soft out-of-plane undulations (whole yarns drifting up or down
+    /// at the patch's wavelength) that only bending resists; this weak spring holds each
+    /// yarn's mean height on the cloth's mid-plane, as a flat cloth is.
+    double plane = 0.01;
+    int max_iterations = 5000;
+    double tolerance = 1e-6;  ///< converged when the largest force < tolerance x k_s
+    int history = 8;          ///< L-BFGS pairs
+};
+
+struct RelaxReport {
+    double initial_energy = 0, energy = 0;
+    double residual = 0;  ///< largest force component at the end (gradient infinity norm)
+    int iterations = 0;
+    bool converged = false;
+    std::vector<double> energies;  ///< after every accepted step
+};
+
+/// \brief The elastic energy of \p patch: stretching and discrete-rod bending (curvature
+/// binormal 2 e0 x e1 / (|e0||e1| + e0 . e1)) of every yarn, closed periodically by its
+/// translated copy, a quadratic contact penalty between segments of different yarns (with
+/// the periodic images of the patch), and the mid-plane spring. Rest lengths are the
+/// patch's initial segment lengths \p rest (per yarn, per segment) times the contraction.
+/// Writes the gradient (3 values per node, yarns in order) if \p grad is given.
+double patch_energy(const Patch& patch, const std::vector<std::vector<double>>& rest,
+                    const RelaxParams& params, std::vector<double>* grad);
+
+/// The segment lengths of every yarn (the last segment closes onto the translated copy).
+std::vector<std::vector<double>> segment_lengths(const Patch& patch);
+
+/// \brief Relaxes \p patch to equilibrium with L-BFGS (two-loop recursion, Armijo
+/// backtracking; the energy decreases at every accepted step), rest lengths from the
+/// patch as given. The lattice is kept, so the result tiles. Stops early when \p stop is
+/// set. Throws Error for invalid parameters.
+RelaxReport relax(Patch& patch, const RelaxParams& params,
+                  const std::atomic<bool>* stop = nullptr);
+
+/// The smallest distance between the centerline polylines of two different yarns (over
+/// the periodic images), divided by the sum of their radii: >= 1 without
+/// interpenetration.
+double min_clearance(const Patch& patch);
+
+}  // namespace loom::yarn
