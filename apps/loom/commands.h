@@ -11,5 +11,6 @@ void add_fit_command(CLI::App& app);
 void add_furnace_command(CLI::App& app);
 void add_sim2d_command(CLI::App& app);
 void add_sim3d_command(CLI::App& app);
+void add_weave_command(CLI::App& app);
 
 }  // namespace loom::app

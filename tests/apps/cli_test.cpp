@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -145,6 +146,59 @@ TEST(Cli, Sim3dBadFlagsGiveOneLineAndExitCode2) {
     expect_one_line_error(run("sim3d --theta-bins 0"), "theta");
     expect_one_line_error(run("sim3d --theta-bins 1000000"), "theta");
     expect_one_line_error(run("sim2d --roughness 0.1"), "--roughness");
+}
+
+TEST(Cli, WeaveWritesAPatchMitsubaCurvesAndAnObj) {
+    const auto dir = std::filesystem::temp_directory_path()
+                     / ("loom_cli_weave_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string json = (dir / "p.json").string(), curves = (dir / "p.txt").string(),
+                      obj = (dir / "p.obj").string();
+    CliRun r = run("weave --pattern plain --ends 4 --picks 4 --plies 3 --out " + json
+                   + " --curves " + curves + " --obj " + obj + " -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream in(json);
+    auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["schema"], "loom.patch/1");
+    EXPECT_EQ(j["yarns"].size(), 8u);
+    EXPECT_TRUE(j["relaxation"]["converged"].get<bool>());
+    EXPECT_GE(j["params"]["min_clearance"].get<double>(), 0.99);
+    EXPECT_EQ(j["yarns"][0]["plies"].size(), 3u);
+    // Mitsuba's bsplinecurve text: 4 numbers per line, a blank line after each of the
+    // 8 x 3 curves, each with the fit's control points.
+    std::ifstream text(curves);
+    int curves_seen = 0, points = 0;
+    for (std::string line; std::getline(text, line);) {
+        if (line.empty()) {
+            EXPECT_EQ(points, int(j["yarns"][0]["plies"][0]["control_points"].size()));
+            ++curves_seen;
+            points = 0;
+            continue;
+        }
+        std::istringstream fields(line);
+        double v[4];
+        for (double& x : v) EXPECT_TRUE(bool(fields >> x)) << line;
+        ++points;
+    }
+    EXPECT_EQ(curves_seen, 24);
+    std::ifstream mesh(obj);
+    std::string all((std::istreambuf_iterator<char>(mesh)), {});
+    EXPECT_NE(all.find("\nf "), std::string::npos);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, WeaveBadInputGivesOneLineAndExitCode2) {
+    expect_one_line_error(run("weave --pattern twill:2"), "twill");
+    expect_one_line_error(run("weave --pattern /no/such/draft.wif"),
+                          "/no/such/draft.wif");
+    expect_one_line_error(run("weave --pattern plain --contraction 0.1"), "contraction");
+    expect_one_line_error(run("weave --pattern plain --ends 100000"), "512");
+    expect_one_line_error(run("weave --pattern plain --plies 0"), "plies");
+    const auto wif = std::filesystem::temp_directory_path()
+                     / ("loom_cli_bad_" + std::to_string(::getpid()) + ".wif");
+    std::ofstream(wif) << "[WIF]\nVersion=1.1\n[THREADING]\n1=1\nthis line is broken\n";
+    expect_one_line_error(run("weave --pattern " + wif.string()), wif.string() + ":5");
+    std::filesystem::remove(wif);
 }
 
 TEST(Cli, Sim2dCtrlCWritesWhatFinishedAndExits130) {

@@ -1,5 +1,6 @@
 add_library(loom_yarn STATIC
     patch.cpp        patch.h
+    patch_plies.cpp  patch_plies.h
     plies.cpp        plies.h
     relax.cpp        relax.h
     weave_draft.cpp  weave_draft.h

@@ -125,7 +125,10 @@ double segment_distance(const V3& p0, const V3& p1, const V3& q0, const V3& q1) 
     return ((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t)).norm();
 }
 
-void check(const RelaxParams& p) {
+}  // namespace
+
+void RelaxParams::validate() const {
+    const RelaxParams& p = *this;
     auto ok = [](double x, double lo, double hi) {
         return std::isfinite(x) && x >= lo && x <= hi;
     };
@@ -145,8 +148,6 @@ void check(const RelaxParams& p) {
     require(p.history >= 1 && p.history <= 100, "L-BFGS history must be in [1, 100]",
             "relax");
 }
-
-}  // namespace
 
 std::vector<std::vector<double>> segment_lengths(const Patch& p) {
     std::vector<std::vector<double>> out;
@@ -248,7 +249,7 @@ double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest
 }
 
 RelaxReport relax(Patch& p, const RelaxParams& params, const std::atomic<bool>* stop) {
-    check(params);
+    params.validate();
     const std::vector<std::vector<double>> rest = segment_lengths(p);
     const std::vector<std::size_t> off = offsets(p);
     const std::size_t n = off.back();

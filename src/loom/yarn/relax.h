@@ -25,6 +25,9 @@ struct RelaxParams {
     int max_iterations = 5000;
     double tolerance = 1e-6;  ///< converged when the largest force < tolerance x k_s
     int history = 8;          ///< L-BFGS pairs
+
+    /// Throws Error naming the first setting out of range.
+    void validate() const;
 };
 
 struct RelaxReport {

@@ -1,0 +1,155 @@
+// loom weave: a relaxed, periodic patch of woven yarns with plies, from a weave draft
+// (supplement sec. 3).
+
+#include <filesystem>
+#include <memory>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <loom/core/atomic_file.h>
+#include <loom/core/error.h>
+#include <loom/core/interrupt.h>
+#include <loom/core/timer.h>
+#include <loom/io/patch_files.h>
+#include <loom/io/wif_file.h>
+#include <loom/yarn/patch_plies.h>
+#include <loom/yarn/relax.h>
+
+#include "commands.h"
+#include "json_output.h"
+#include "plotting.h"
+
+namespace loom::app {
+
+namespace {
+
+struct WeaveArgs {
+    std::string pattern, out, curves, obj, plot;
+    yarn::PatchLayout layout;
+    yarn::RelaxParams relax;
+    yarn::PlyLayout plies;
+    bool no_relax = false;
+};
+
+yarn::WeaveDraft load_draft(const std::string& pattern) {
+    if (std::filesystem::path(pattern).extension() == ".wif"
+        || std::filesystem::exists(pattern)) {
+        io::WifDocument doc = io::read_wif_file(pattern);
+        for (const std::string& w : doc.warnings) spdlog::warn("{}", w);
+        return doc.draft;
+    }
+    return yarn::builtin_draft(pattern);
+}
+
+void run(WeaveArgs& a) {
+    a.relax.validate();
+    a.plies.validate();
+    yarn::WeaveDraft draft = load_draft(a.pattern);
+    const yarn::Repeat repeat = yarn::minimal_repeat(draft);
+    yarn::Patch patch = yarn::initial_patch(yarn::crop(draft, repeat), a.layout);
+    spdlog::info("{}: {} ends x {} picks, minimal repeat {} x {}{}", draft.name,
+                 draft.ends, draft.picks, repeat.ends, repeat.picks,
+                 repeat.whole ? "" : " (the draft is not a whole number of repeats)");
+    draft = yarn::crop(draft, repeat);
+    spdlog::debug("drawdown (top pick first):\n{}", yarn::drawdown_text(draft));
+    Timer timer;
+    yarn::RelaxReport report;
+    if (!a.no_relax) {
+        InterruptGuard interrupt;
+        report = yarn::relax(patch, a.relax, &interrupt.flag());
+        spdlog::info(
+            "relaxed in {:.2f} s: energy {:.6g} -> {:.6g}, largest force {:.3g}, "
+            "{} iterations{}",
+            timer.seconds(), report.initial_energy, report.energy, report.residual,
+            report.iterations, report.converged ? "" : " (not converged)");
+        if (interrupt.flag().load()) throw Interrupted{};
+    }
+    const double clearance = yarn::min_clearance(patch);
+    if (clearance < 0.99)
+        spdlog::warn("yarn centerlines come within {:.3f} of their radius sums",
+                     clearance);
+
+    std::vector<yarn::PliedYarn> plies = yarn::ply_patch(patch, a.plies);
+    double worst = 0;
+    for (const yarn::PliedYarn& y : plies)
+        for (const yarn::BsplineFit& f : y.plies) worst = std::max(worst, f.max_error);
+    spdlog::info("{} yarns, {} plies each; B-spline fit error up to {:.3g} mm",
+                 plies.size(), a.plies.count, worst);
+
+    nlohmann::ordered_json params = {
+        {"pattern", a.pattern},
+        {"name", draft.name},
+        {"repeat", {repeat.ends, repeat.picks}},
+        {"ends", a.layout.ends > 0 ? a.layout.ends : draft.ends},
+        {"picks", a.layout.picks > 0 ? a.layout.picks : draft.picks},
+        {"nodes_per_crossing", a.layout.nodes_per_crossing},
+        {"crimp", a.layout.crimp},
+        {"stretch", a.relax.stretch},
+        {"bend", a.relax.bend},
+        {"contact", a.relax.contact},
+        {"contraction", a.relax.contraction},
+        {"plane", a.relax.plane},
+        {"relaxed", !a.no_relax},
+        {"min_clearance", clearance},
+        {"plies", a.plies.count},
+        {"ply_pitch", a.plies.pitch},
+    };
+    std::string text = io::patch_to_json(patch, plies, report, params).dump() + "\n";
+    JsonOutput json(text, a.out, !a.plot.empty(), "weave");
+    if (!a.curves.empty()) write_file_atomic(a.curves, io::mitsuba_curves(plies));
+    if (!a.obj.empty()) write_file_atomic(a.obj, io::tube_obj(patch));
+    if (!a.plot.empty())
+        run_plot_script(
+            "patch.py",
+            fmt::format("views {} {}", shell_quote(a.plot), shell_quote(json.path())),
+            "--plot " + a.plot);
+}
+
+}  // namespace
+
+void add_weave_command(CLI::App& app) {
+    auto a = std::make_shared<WeaveArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "weave",
+        "A relaxed periodic patch of woven yarns with plies, from a weave draft");
+    cmd->add_option("--pattern", a->pattern,
+                    "plain, basket[:N], twill:U/D[:z|s], satin:N[:MOVE], or a .wif file")
+        ->required();
+    cmd->add_option("--ends", a->layout.ends,
+                    "Warp yarns in the patch (default: the repeat)");
+    cmd->add_option("--picks", a->layout.picks,
+                    "Weft yarns in the patch (default: the repeat)");
+    cmd->add_option("--nodes-per-crossing", a->layout.nodes_per_crossing,
+                    "Centerline nodes between two crossings")
+        ->capture_default_str();
+    cmd->add_option("--crimp", a->layout.crimp,
+                    "Initial crossing height, in half the two yarns' radius sum")
+        ->capture_default_str();
+    cmd->add_option("--stretch", a->relax.stretch, "Stretching stiffness k_s")
+        ->capture_default_str();
+    cmd->add_option("--bend", a->relax.bend, "Bending stiffness k_b (mm^2 k_s)")
+        ->capture_default_str();
+    cmd->add_option("--contact", a->relax.contact, "Contact stiffness k_c (k_s / mm^2)")
+        ->capture_default_str();
+    cmd->add_option("--contraction", a->relax.contraction,
+                    "Rest length over initial length: the weaving tension")
+        ->capture_default_str();
+    cmd->add_option("--iterations", a->relax.max_iterations, "Most L-BFGS iterations")
+        ->capture_default_str();
+    cmd->add_flag("--no-relax", a->no_relax, "Keep the initial parametric yarns");
+    cmd->add_option("--plies", a->plies.count, "Twisted plies per yarn")
+        ->capture_default_str();
+    cmd->add_option("--ply-pitch", a->plies.pitch,
+                    "Yarn length per ply turn, mm (0: 8 yarn radii; negative: S twist)")
+        ->capture_default_str();
+    cmd->add_option("--out", a->out,
+                    "Write the loom.patch/1 JSON here (default: stdout)");
+    cmd->add_option("--curves", a->curves,
+                    "Also write the plies as a Mitsuba 3 bsplinecurve file");
+    cmd->add_option("--obj", a->obj, "Also write a tube-mesh preview (OBJ)");
+    cmd->add_option("--plot", a->plot, "Also draw top and side views into this PNG");
+    cmd->callback([a] { run(*a); });
+}
+
+}  // namespace loom::app

@@ -1,0 +1,53 @@
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include <loom/core/error.h>
+#include <loom/yarn/patch_plies.h>
+
+namespace loom::yarn {
+
+void PlyLayout::validate() const {
+    const PlyLayout& layout = *this;
+    require(layout.count >= 1 && layout.count <= 16, "plies per yarn must be in [1, 16]",
+            "--plies");
+    require(std::isfinite(layout.pitch) && std::abs(layout.pitch) < 1e4,
+            "ply pitch must be finite", "--ply-pitch");
+    require(
+        layout.per_turn >= 8 && layout.per_turn <= 1024 && layout.controls_per_turn >= 4
+            && layout.controls_per_turn <= layout.per_turn,
+        "ply sampling must have 8 to 1024 points and at least 4 control points per turn",
+        "plies");
+}
+
+std::vector<PliedYarn> ply_patch(const Patch& patch, const PlyLayout& layout) {
+    layout.validate();
+    std::vector<PliedYarn> out;
+    for (const PatchYarn& y : patch.yarns) {
+        std::vector<Vec3d> points;
+        for (const Eigen::Vector3d& q : y.points)
+            points.emplace_back(q.x(), q.y(), q.z());
+        const Vec3d period(y.period.x(), y.period.y(), y.period.z());
+        PliedYarn plied;
+        const double s = std::sin(Pi / layout.count);
+        plied.ply_radius = layout.count == 1 ? y.radius : y.radius * s / (1 + s);
+        plied.helix_radius = y.radius - plied.ply_radius;
+        PlyParams pp;
+        pp.count = layout.count;
+        pp.radius = plied.helix_radius;
+        pp.pitch = layout.pitch != 0 ? layout.pitch : 8 * y.radius;
+        pp.ply_radius = plied.ply_radius;
+        VertexFrames frames = periodic_frames(points, period, Vec3d(0, 0, 1));
+        for (int k = 0; k < layout.count; ++k) {
+            std::vector<Vec3d> ply = periodic_ply_points(points, period, frames, pp, k,
+                                                         layout.per_turn, &plied.turns);
+            const int controls = std::max(
+                4, std::min(int(ply.size()), plied.turns * layout.controls_per_turn));
+            plied.plies.push_back(fit_periodic_bspline(ply, period, controls));
+        }
+        out.push_back(std::move(plied));
+    }
+    return out;
+}
+
+}  // namespace loom::yarn
