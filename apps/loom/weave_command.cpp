@@ -1,6 +1,8 @@
 // loom weave: a relaxed, periodic patch of woven yarns with plies, from a weave draft
 // (supplement sec. 3).
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 
@@ -52,6 +54,20 @@ void run(WeaveArgs& a) {
                  draft.ends, draft.picks, repeat.ends, repeat.picks,
                  repeat.whole ? "" : " (the draft is not a whole number of repeats)");
     draft = yarn::crop(draft, repeat);
+    // Round yarns interlace only if the spacing is at least sqrt(3) times the thickness.
+    double worst_cover = 0;
+    for (int i = 0; i < draft.ends; ++i)
+        worst_cover =
+            std::max(worst_cover, draft.warp_thickness[i] / draft.warp_spacing[i]);
+    for (int j = 0; j < draft.picks; ++j)
+        worst_cover =
+            std::max(worst_cover, draft.weft_thickness[j] / draft.weft_spacing[j]);
+    if (worst_cover > 1 / std::sqrt(3.0))
+        spdlog::warn(
+            "threads up to {:.2f} times as thick as their spacing: round yarns "
+            "interlace only below {:.2f}, so the relaxed cloth will be thicker than "
+            "the draft's",
+            worst_cover, 1 / std::sqrt(3.0));
     spdlog::debug("drawdown (top pick first):\n{}", yarn::drawdown_text(draft));
     Timer timer;
     yarn::RelaxReport report;
