@@ -12,12 +12,17 @@ namespace {
 
 using namespace loom;
 
-void BM_Sim2dTrace(benchmark::State& state) {
-    const double r = double(state.range(0)) / 10;
+/// The packing of fiber radius r at R = 10 (Fig. 5's settings); r >= 10: the single
+/// circle.
+sim2d::CrossSection section(double r) {
     Rng pack_rng(7, 0);
-    sim2d::CrossSection cs = r >= 10
-                                 ? sim2d::single_circle(10)
-                                 : sim2d::random_packing({10, r, 0.05, 20000}, pack_rng);
+    return r >= 10 ? sim2d::single_circle(10)
+                   : sim2d::random_packing({10, r, 0.05, 20000}, pack_rng);
+}
+
+/// The 2D trace (loom sim2d); the argument is r in tenths.
+void BM_Sim2dTrace(benchmark::State& state) {
+    sim2d::CrossSection cs = section(double(state.range(0)) / 10);
     sim2d::CircleGrid grid(cs);
     sim2d::Optics optics(1.55, 0);
     Rng rng(1, 0);
@@ -45,11 +50,7 @@ BENCHMARK(BM_Sim2dTrace)
 /// The 3D trace through rough fibers (loom sim3d) at the same packings, theta_i = 0;
 /// the second argument is the GGX roughness in thousandths.
 void BM_Sim3dTrace(benchmark::State& state) {
-    const double r = double(state.range(0)) / 10;
-    Rng pack_rng(7, 0);
-    sim2d::CrossSection cs = r >= 10
-                                 ? sim2d::single_circle(10)
-                                 : sim2d::random_packing({10, r, 0.05, 20000}, pack_rng);
+    sim2d::CrossSection cs = section(double(state.range(0)) / 10);
     sim2d::CircleGrid grid(cs);
     sim2d::RoughOptics optics(1.55, 0, double(state.range(1)) / 1000);
     Rng rng(1, 0);

@@ -91,7 +91,7 @@ public:
     std::optional<BcsdfSample<T, N>> sample(T h, const Vec3<T>& wo, T uc,
                                             Point2<T> u) const {
         Outgoing o = outgoing(h, wo);
-        std::array<T, p_max + 1> lobe_pdf = lobe_probabilities(o.ap);
+        std::array<T, p_max + 1> lobe_pdf = lobe_selection(o.ap);
         // One uniform number picks the lobe, then (rescaled) the azimuth.
         int p = sample_discrete(std::span<const T>(lobe_pdf), uc, nullptr, &uc);
         if (p < 0) return std::nullopt;
@@ -114,7 +114,7 @@ public:
     /// \brief Density per unit solid angle with which sample() returns \p wi.
     T pdf(T h, const Vec3<T>& wo, const Vec3<T>& wi) const {
         Outgoing o = outgoing(h, wo);
-        return weighted_sum(lobe_probabilities(o.ap), lobe_terms(o, wi));
+        return weighted_sum(lobe_selection(o.ap), lobe_terms(o, wi));
     }
 
     /// The attenuations A_0..A_3 for (h, wo): the energy each lobe carries.
@@ -164,15 +164,6 @@ private:
             o.ap[3][i] = value_of(denom) > 0 ? T(o.ap[2][i] * tf[i] / denom) : T(0);
         }
         return o;
-    }
-
-    std::array<T, p_max + 1> lobe_probabilities(const Attenuation& ap) const {
-        std::array<T, p_max + 1> pdf;
-        T sum = T(0);
-        for (int p = 0; p <= p_max; ++p) sum += (pdf[p] = ap[p].average());
-        if (value_of(sum) > 0)
-            for (T& x : pdf) x /= sum;
-        return pdf;
     }
 
     /// The products M_p N_p of every lobe at wi; eval weights them by A_p, pdf by the

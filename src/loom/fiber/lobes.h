@@ -4,6 +4,7 @@
 #include <utility>
 
 #include <loom/math/special.h>
+#include <loom/math/spectrum.h>
 
 namespace loom::fiber {
 
@@ -77,6 +78,18 @@ private:
     T m_v{}, m_inv_v{}, m_norm{}, m_exp_minus_2_over_v{};
     bool m_log_domain = false;
 };
+
+/// \brief Lobe-selection probabilities of the fiber models' sampling: A_p's channel
+/// average over their sum (pbrt-v4's ApPdf); all zero if no lobe carries energy.
+template <typename T, int N, std::size_t P>
+std::array<T, P> lobe_selection(const std::array<Spectrum<T, N>, P>& attenuation) {
+    std::array<T, P> pdf;
+    T sum = T(0);
+    for (std::size_t p = 0; p < P; ++p) sum += (pdf[p] = attenuation[p].average());
+    if (value_of(sum) > 0)
+        for (T& x : pdf) x /= sum;
+    return pdf;
+}
 
 /// The refraction geometry of one hit on a circular cross-section (see single_chord()).
 template <typename T>

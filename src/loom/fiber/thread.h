@@ -135,7 +135,7 @@ public:
     std::optional<BcsdfSample<T, N>> sample(T h, const Vec3<T>& wo, T uc,
                                             Point2<T> u) const {
         Outgoing o = outgoing(h, wo);
-        std::array<T, lobes> lobe_pdf = lobe_probabilities(o.ap);
+        std::array<T, lobes> lobe_pdf = lobe_selection(o.ap);
         int p = sample_discrete(std::span<const T>(lobe_pdf), uc, nullptr, &uc);
         if (p < 0) return std::nullopt;
 
@@ -158,7 +158,7 @@ public:
     /// Density per unit solid angle with which sample() returns \p wi.
     T pdf(T h, const Vec3<T>& wo, const Vec3<T>& wi) const {
         Outgoing o = outgoing(h, wo);
-        std::array<T, lobes> lobe_pdf = lobe_probabilities(o.ap);
+        std::array<T, lobes> lobe_pdf = lobe_selection(o.ap);
         LobeTerms mn = lobe_terms(o, wi);
         T sum = lobe_pdf[0] * mn[0];
         for (int p = 1; p < lobes; ++p) sum += lobe_pdf[p] * mn[p];
@@ -236,15 +236,6 @@ private:
             if (value_of(albedo) > value_of(max_albedo)) max_albedo = albedo;
         }
         return value_of(max_albedo) > 1 ? T(T(1) / max_albedo) : T(1);
-    }
-
-    std::array<T, lobes> lobe_probabilities(const Attenuation& ap) const {
-        std::array<T, lobes> pdf;
-        T sum = T(0);
-        for (int p = 0; p < lobes; ++p) sum += (pdf[p] = ap[p].average());
-        if (value_of(sum) > 0)
-            for (T& x : pdf) x /= sum;
-        return pdf;
     }
 
     LobeTerms lobe_terms(const Outgoing& o, const Vec3<T>& wi) const {

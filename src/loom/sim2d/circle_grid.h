@@ -157,4 +157,17 @@ inline CircleGrid::Hit CircleGrid::intersect(float ox, float oy, float dx, float
     }
 }
 
+/// \brief The unit outward normal (nx, ny) of fiber \p f at the point nearest (px, py),
+/// which moves onto the circle so that rounding cannot accumulate along a path.
+inline void snap_to_circle(const CircleGrid::Fiber& f, float& px, float& py, float& nx,
+                           float& ny) {
+    nx = px - f.x;
+    ny = py - f.y;
+    float inv = 1 / std::sqrt(nx * nx + ny * ny);
+    nx *= inv;
+    ny *= inv;
+    px = f.x + f.r * nx;
+    py = f.y + f.r * ny;
+}
+
 }  // namespace loom::sim2d

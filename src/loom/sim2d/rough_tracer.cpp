@@ -16,18 +16,6 @@ namespace {
 
 using V = Vec3<float>;
 
-/// Unit outward normal at the point nearest p on fiber f; moves p onto the circle.
-inline void snap_to_circle(const CircleGrid::Fiber& f, float& px, float& py, float& nx,
-                           float& ny) {
-    nx = px - f.x;
-    ny = py - f.y;
-    float inv = 1 / std::sqrt(nx * nx + ny * ny);
-    nx *= inv;
-    ny *= inv;
-    px = f.x + f.r * nx;
-    py = f.y + f.r * ny;
-}
-
 /// \brief One interface event for direction of travel \p d at a surface whose macro
 /// normal \p n (in the cross-section plane) faces the incoming side; \p k = incident over
 /// transmitted index. Returns true if the ray crossed the interface; d becomes the new

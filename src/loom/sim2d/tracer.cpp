@@ -15,19 +15,6 @@ Optics::Optics(double eta_, double theta_i) {
 
 namespace {
 
-/// Unit outward normal at the point nearest (px, py) on fiber f; moves the point onto
-/// the circle so that rounding cannot accumulate along a path.
-inline void snap_to_circle(const CircleGrid::Fiber& f, float& px, float& py, float& nx,
-                           float& ny) {
-    nx = px - f.x;
-    ny = py - f.y;
-    float inv = 1 / std::sqrt(nx * nx + ny * ny);
-    nx *= inv;
-    ny *= inv;
-    px = f.x + f.r * nx;
-    py = f.y + f.r * ny;
-}
-
 /// Refracts unit d through a surface with unit normal (mx, my) facing the incoming side,
 /// cos_i = -d.m, index ratio k = n_incident / n_transmitted; no total internal
 /// reflection.
