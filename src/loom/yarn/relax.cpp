@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -313,24 +314,64 @@ RelaxReport relax(Patch& p, const RelaxParams& params, const std::atomic<bool>* 
             d = -g * (1e-3 / std::max(report.residual, 1e-12));
             slope = g.dot(d);
         }
-        // Armijo backtracking.
-        double step = 1;
-        bool accepted = false;
-        for (int tries = 0; tries < 40; ++tries, step *= 0.5) {
-            x_new = x + step * d;
-            double e_new = evaluate(x_new, g_new);
-            if (std::isfinite(e_new) && e_new <= e + 1e-4 * step * slope) {
-                Eigen::VectorXd s = x_new - x, yv = g_new - g;
-                if (s.dot(yv) > 1e-16 * s.squaredNorm()) {
-                    memory.emplace_back(std::move(s), std::move(yv));
-                    if (int(memory.size()) > params.history) memory.pop_front();
+        // Strong Wolfe line search (Nocedal & Wright, Algorithms 3.5-3.6): sufficient
+        // decrease, and a slope flattened to c2 of the initial one, so that every (s, y)
+        // pair is a good curvature sample. Bracketing by doubling, zoom by bisection.
+        const double c1 = 1e-4, c2 = 0.9;
+        struct Point {
+            double step, energy, slope;
+            Eigen::VectorXd x, g;
+        };
+        auto probe = [&](double step) {
+            Point pt{step, 0, 0, x + step * d, {}};
+            pt.energy = evaluate(pt.x, pt.g);
+            pt.slope = pt.g.dot(d);
+            return pt;
+        };
+        auto armijo = [&](const Point& pt) {
+            return std::isfinite(pt.energy) && pt.energy <= e + c1 * pt.step * slope;
+        };
+        auto curvature = [&](const Point& pt) {
+            return std::abs(pt.slope) <= -c2 * slope;
+        };
+        Point lo{0, e, slope, x, g};
+        std::optional<Point> found;
+        auto zoom = [&](Point low, Point high) {
+            for (int j = 0; j < 30; ++j) {
+                Point mid = probe(0.5 * (low.step + high.step));
+                if (!armijo(mid) || mid.energy >= low.energy) {
+                    high = std::move(mid);
+                } else {
+                    if (curvature(mid)) return mid;
+                    if (mid.slope * (high.step - low.step) >= 0) high = low;
+                    low = std::move(mid);
                 }
-                x = x_new;
-                g = g_new;
-                e = e_new;
-                accepted = true;
-                break;
             }
+            return low;  // sufficient decrease at least, if low moved
+        };
+        Point prev = lo;
+        double step = 1;
+        for (int tries = 0; tries < 30 && !found; ++tries, step *= 2) {
+            Point pt = probe(step);
+            if (!armijo(pt) || (tries > 0 && pt.energy >= prev.energy))
+                found = zoom(prev, std::move(pt));
+            else if (curvature(pt))
+                found = std::move(pt);
+            else if (pt.slope >= 0)
+                found = zoom(std::move(pt), prev);
+            else
+                prev = std::move(pt);
+        }
+        bool accepted = found && found->step > 0 && found->energy < e;
+        if (accepted) {
+            Eigen::VectorXd s_vec = found->x - x, y_vec = found->g - g;
+            if (s_vec.dot(y_vec) > 1e-16 * s_vec.squaredNorm()) {
+                memory.emplace_back(std::move(s_vec), std::move(y_vec));
+                if (int(memory.size()) > params.history) memory.pop_front();
+            }
+            x = std::move(found->x);
+            g = std::move(found->g);
+            e = found->energy;
         }
         report.iterations = it + 1;
         if (!accepted) {

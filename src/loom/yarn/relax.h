@@ -50,8 +50,8 @@ double patch_energy(const Patch& patch, const std::vector<std::vector<double>>& 
 /// The segment lengths of every yarn (the last segment closes onto the translated copy).
 std::vector<std::vector<double>> segment_lengths(const Patch& patch);
 
-/// \brief Relaxes \p patch to equilibrium with L-BFGS (two-loop recursion, Armijo
-/// backtracking; the energy decreases at every accepted step), rest lengths from the
+/// \brief Relaxes \p patch to equilibrium with L-BFGS (two-loop recursion, strong Wolfe
+/// line search; the energy decreases at every accepted step), rest lengths from the
 /// patch as given. The lattice is kept, so the result tiles. Stops early when \p stop is
 /// set. Throws Error for invalid parameters.
 RelaxReport relax(Patch& patch, const RelaxParams& params,
