@@ -47,13 +47,13 @@ yarn::WeaveDraft load_draft(const std::string& pattern) {
 void run(WeaveArgs& a) {
     a.relax.validate();
     a.plies.validate();
-    yarn::WeaveDraft draft = load_draft(a.pattern);
-    const yarn::Repeat repeat = yarn::minimal_repeat(draft);
-    yarn::Patch patch = yarn::initial_patch(yarn::crop(draft, repeat), a.layout);
-    spdlog::info("{}: {} ends x {} picks, minimal repeat {} x {}{}", draft.name,
-                 draft.ends, draft.picks, repeat.ends, repeat.picks,
+    const yarn::WeaveDraft full = load_draft(a.pattern);
+    const yarn::Repeat repeat = yarn::minimal_repeat(full);
+    const yarn::WeaveDraft draft = yarn::crop(full, repeat);
+    yarn::Patch patch = yarn::initial_patch(draft, a.layout);
+    spdlog::info("{}: {} ends x {} picks, minimal repeat {} x {}{}", full.name, full.ends,
+                 full.picks, repeat.ends, repeat.picks,
                  repeat.whole ? "" : " (the draft is not a whole number of repeats)");
-    draft = yarn::crop(draft, repeat);
     // Round yarns interlace only if the spacing is at least sqrt(3) times the thickness.
     double worst_cover = 0;
     for (int i = 0; i < draft.ends; ++i)

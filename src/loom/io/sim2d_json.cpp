@@ -83,10 +83,6 @@ nlohmann::ordered_json sim2d_to_json(const sim2d::Sim2dParams& p,
     return doc;
 }
 
-}  // namespace loom::io
-
-namespace loom::io {
-
 Sim2dFile read_sim2d_file(const std::filesystem::path& path) {
     const std::string where = path.string();
     const nlohmann::json doc = read_json_document(path, {"loom.sim2d/1", "loom.sim3d/1"});
