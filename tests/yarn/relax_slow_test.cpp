@@ -7,13 +7,18 @@
 namespace loom::yarn {
 namespace {
 
-class RelaxWeave : public ::testing::TestWithParam<const char*> {};
+/// A pattern and a patch size that holds whole repeats of it.
+struct Weave {
+    const char* pattern;
+    int size;
+};
+
+class RelaxWeave : public ::testing::TestWithParam<Weave> {};
 
 TEST_P(RelaxWeave, EnergyDecreasesAndYarnsStayApart) {
     PatchLayout layout;
-    layout.ends = 6;
-    layout.picks = 6;
-    Patch p = initial_patch(builtin_draft(GetParam()), layout);
+    layout.ends = layout.picks = GetParam().size;
+    Patch p = initial_patch(builtin_draft(GetParam().pattern), layout);
     RelaxParams params;
     params.max_iterations = 3000;
     RelaxReport r = relax(p, params);
@@ -27,7 +32,8 @@ TEST_P(RelaxWeave, EnergyDecreasesAndYarnsStayApart) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BuiltIns, RelaxWeave,
-                         ::testing::Values("twill:2/2", "twill:2/1:s", "satin:5"));
+                         ::testing::Values(Weave{"twill:2/2", 8}, Weave{"twill:2/1:s", 6},
+                                           Weave{"satin:5", 5}));
 
 }  // namespace
 }  // namespace loom::yarn

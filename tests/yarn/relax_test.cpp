@@ -87,3 +87,19 @@ TEST(Relax, RejectsBadParameters) {
 
 }  // namespace
 }  // namespace loom::yarn
+
+namespace loom::yarn {
+namespace {
+
+TEST(Relax, PatchSizesMustHoldWholeRepeats) {
+    PatchLayout layout;
+    layout.ends = 6;
+    layout.picks = 8;
+    EXPECT_NO_THROW(initial_patch(builtin_draft("twill:2/1"), PatchLayout{6, 6, 8, 1.0}));
+    EXPECT_THROW(initial_patch(builtin_draft("twill:2/2"), layout), Error);  // 6 % 4
+    EXPECT_THROW(initial_patch(builtin_draft("satin:5"), PatchLayout{6, 6, 8, 1.0}),
+                 Error);
+}
+
+}  // namespace
+}  // namespace loom::yarn

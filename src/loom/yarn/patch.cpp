@@ -20,70 +20,68 @@ Patch initial_patch(const WeaveDraft& draft, const PatchLayout& layout) {
     require(std::isfinite(layout.crimp) && layout.crimp >= 0 && layout.crimp <= 4,
             "crimp must be in [0, 4]", "weave");
 
-    // Thread i of the patch is draft thread i mod n: positions are cumulative spacings.
+    // A patch tiles only if it holds whole repeats of the draft in both directions.
+    require(
+        ends % draft.ends == 0 && picks % draft.picks == 0,
+        fmt::format("a {} x {} patch does not tile: each side must be a multiple of the "
+                    "draft's {} x {} repeat",
+                    ends, picks, draft.ends, draft.picks),
+        "weave");
+
+    // Thread i of the patch is draft thread i mod n. centre_x[i] is end i's position
+    // (cumulative spacings, end 0 at 0), centre_x[ends] its copy one lattice vector on;
+    // likewise centre_y for the picks.
     auto end = [&](int i) { return i % draft.ends; };
     auto pick = [&](int j) { return j % draft.picks; };
-    std::vector<double> x(ends + 1, 0.0), y(picks + 1, 0.0);
-    for (int i = 0; i < ends; ++i) x[i + 1] = x[i] + draft.warp_spacing[end(i)];
-    for (int j = 0; j < picks; ++j) y[j + 1] = y[j] + draft.weft_spacing[pick(j)];
-    for (int i = 0; i <= ends; ++i) x[i] -= 0.5 * draft.warp_spacing[0];
-    for (int j = 0; j <= picks; ++j) y[j] -= 0.5 * draft.weft_spacing[0];
+    auto centres = [](int n, const std::vector<double>& spacing) {
+        std::vector<double> c(std::size_t(n) + 1, 0.0);
+        const int k = int(spacing.size());
+        for (int i = 0; i < n; ++i)
+            c[i + 1] = c[i] + 0.5 * (spacing[i % k] + spacing[(i + 1) % k]);
+        return c;
+    };
+    const std::vector<double> centre_x = centres(ends, draft.warp_spacing);
+    const std::vector<double> centre_y = centres(picks, draft.weft_spacing);
 
     Patch p;
-    p.lattice_a = Eigen::Vector3d(x[ends] - x[0], 0, 0);
-    p.lattice_b = Eigen::Vector3d(0, y[picks] - y[0], 0);
+    p.lattice_a = Eigen::Vector3d(centre_x[ends], 0, 0);
+    p.lattice_b = Eigen::Vector3d(0, centre_y[picks], 0);
     const int m = layout.nodes_per_crossing;
-    // Height of yarn `over` at the crossing of end i and pick j.
+    // Height of the warp (or weft) at the crossing of end i and pick j.
     auto height = [&](int i, int j, bool warp) {
         double r =
             0.5 * (draft.warp_thickness[end(i)] + draft.weft_thickness[pick(j)]) / 2;
         bool up = draft.over(end(i), pick(j)) == warp;
         return (up ? 1.0 : -1.0) * layout.crimp * r;
     };
-    // A smooth (cosine-blended) path through the crossing heights.
-    auto blend = [](double a, double b, double s) {
-        double w = 0.5 - 0.5 * std::cos(Pi * s);
-        return a * (1 - w) + b * w;
+    // One yarn: thread t of its role, crossing the n threads of the other role, whose
+    // centres are `along`, at fixed position `at`; a cosine blend between crossing
+    // heights.
+    auto add_yarn = [&](bool warp, int t, int n, const std::vector<double>& along,
+                        double at) {
+        PatchYarn yarn;
+        yarn.warp = warp;
+        yarn.thread = warp ? end(t) : pick(t);
+        yarn.color = warp ? draft.warp_colors[end(t)] : draft.weft_colors[pick(t)];
+        yarn.radius =
+            0.5 * (warp ? draft.warp_thickness[end(t)] : draft.weft_thickness[pick(t)]);
+        yarn.period = warp ? p.lattice_b : p.lattice_a;
+        for (int c = 0; c < n; ++c) {
+            const double h0 = warp ? height(t, c, true) : height(c, t, false);
+            const double h1 =
+                warp ? height(t, (c + 1) % n, true) : height((c + 1) % n, t, false);
+            for (int q = 0; q < m; ++q) {
+                const double s = double(q) / m, w = 0.5 - 0.5 * std::cos(Pi * s);
+                const double u = along[c] + s * (along[c + 1] - along[c]);
+                const double z = h0 * (1 - w) + h1 * w;
+                yarn.points.push_back(warp ? Eigen::Vector3d(at, u, z)
+                                           : Eigen::Vector3d(u, at, z));
+            }
+        }
+        p.yarns.push_back(std::move(yarn));
     };
-    for (int i = 0; i < ends; ++i) {
-        PatchYarn yarn;
-        yarn.warp = true;
-        yarn.thread = end(i);
-        yarn.color = draft.warp_colors[end(i)];
-        yarn.radius = 0.5 * draft.warp_thickness[end(i)];
-        yarn.period = p.lattice_b;
-        for (int j = 0; j < picks; ++j)
-            for (int q = 0; q < m; ++q) {
-                double s = double(q) / m;
-                double yy = y[j] + 0.5 * draft.weft_spacing[pick(j)]
-                            + s * 0.5
-                                  * (draft.weft_spacing[pick(j)]
-                                     + draft.weft_spacing[pick(j + 1)]);
-                double z = blend(height(i, j, true), height(i, (j + 1) % picks, true), s);
-                yarn.points.emplace_back(x[i] + 0.5 * draft.warp_spacing[end(i)], yy, z);
-            }
-        p.yarns.push_back(std::move(yarn));
-    }
-    for (int j = 0; j < picks; ++j) {
-        PatchYarn yarn;
-        yarn.warp = false;
-        yarn.thread = pick(j);
-        yarn.color = draft.weft_colors[pick(j)];
-        yarn.radius = 0.5 * draft.weft_thickness[pick(j)];
-        yarn.period = p.lattice_a;
-        for (int i = 0; i < ends; ++i)
-            for (int q = 0; q < m; ++q) {
-                double s = double(q) / m;
-                double xx =
-                    x[i] + 0.5 * draft.warp_spacing[end(i)]
-                    + s * 0.5
-                          * (draft.warp_spacing[end(i)] + draft.warp_spacing[end(i + 1)]);
-                double z =
-                    blend(height(i, j, false), height((i + 1) % ends, j, false), s);
-                yarn.points.emplace_back(xx, y[j] + 0.5 * draft.weft_spacing[pick(j)], z);
-            }
-        p.yarns.push_back(std::move(yarn));
-    }
+    for (int i = 0; i < ends; ++i) add_yarn(true, i, picks, centre_y, centre_x[i]);
+    for (int j = 0; j < picks; ++j) add_yarn(false, j, ends, centre_x, centre_y[j]);
     return p;
 }
 

@@ -38,7 +38,8 @@ struct PatchLayout {
 /// \brief The initial patch of \p draft (tiled to the requested size): warp end i at
 /// x = its cumulative spacing, pick j at y likewise, each yarn a smooth curve that passes
 /// over or under every crossing per the drawdown, at height +-crimp (r_warp + r_weft) /
-/// 2; yarn radius half the thread's thickness. Throws Error for sizes outside [1, 512].
+/// 2; yarn radius half the thread's thickness. Throws Error for sizes outside [1, 512]
+/// and for sizes that are not whole multiples of the draft (the patch would not tile).
 Patch initial_patch(const WeaveDraft& draft, const PatchLayout& layout);
 
 }  // namespace loom::yarn
