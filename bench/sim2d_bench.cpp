@@ -20,22 +20,30 @@ sim2d::CrossSection section(double r) {
                    : sim2d::random_packing({10, r, 0.05, 20000}, pack_rng);
 }
 
+/// Times \p trace(y, rng) over rays stratified across the thread's diameter and reports
+/// the chords per ray.
+template <typename Trace>
+void time_rays(benchmark::State& state, const Trace& trace) {
+    Rng rng(1, 0);
+    long long interactions = 0, i = 0;
+    for (auto _ : state) {
+        float y = -10 + 20 * float((double(i++ % 1000003) + 0.5) / 1000003);
+        auto path = trace(y, rng);
+        interactions += path.chords;
+        benchmark::DoNotOptimize(path);
+    }
+    state.SetItemsProcessed(state.iterations());
+    state.counters["chords/ray"] = double(interactions) / double(state.iterations());
+}
+
 /// The 2D trace (loom sim2d); the argument is r in tenths.
 void BM_Sim2dTrace(benchmark::State& state) {
     sim2d::CrossSection cs = section(double(state.range(0)) / 10);
     sim2d::CircleGrid grid(cs);
     sim2d::Optics optics(1.55, 0);
-    Rng rng(1, 0);
-    long long interactions = 0, i = 0;
-    for (auto _ : state) {
-        float y = -10 + 20 * float((double(i++ % 1000003) + 0.5) / 1000003);
-        sim2d::RayPath path = trace_ray(grid, optics, y, rng, 1000);
-        interactions += path.chords;
-        benchmark::DoNotOptimize(path);
-    }
-    state.SetItemsProcessed(state.iterations());
+    time_rays(state,
+              [&](float y, Rng& rng) { return trace_ray(grid, optics, y, rng, 1000); });
     state.counters["fibers"] = double(cs.fibers.size());
-    state.counters["chords/ray"] = double(interactions) / double(state.iterations());
     state.counters["grid"] = grid.resolution();
     state.counters["block_fill"] = grid.block_fill();
 }
@@ -53,16 +61,9 @@ void BM_Sim3dTrace(benchmark::State& state) {
     sim2d::CrossSection cs = section(double(state.range(0)) / 10);
     sim2d::CircleGrid grid(cs);
     sim2d::RoughOptics optics(1.55, 0, double(state.range(1)) / 1000);
-    Rng rng(1, 0);
-    long long interactions = 0, i = 0;
-    for (auto _ : state) {
-        float y = -10 + 20 * float((double(i++ % 1000003) + 0.5) / 1000003);
-        sim2d::RoughRayPath path = trace_rough_ray(grid, optics, y, rng, 1000);
-        interactions += path.chords;
-        benchmark::DoNotOptimize(path);
-    }
-    state.SetItemsProcessed(state.iterations());
-    state.counters["chords/ray"] = double(interactions) / double(state.iterations());
+    time_rays(state, [&](float y, Rng& rng) {
+        return trace_rough_ray(grid, optics, y, rng, 1000);
+    });
 }
 BENCHMARK(BM_Sim3dTrace)
     ->Name("sim3d/trace/r/alpha")
