@@ -54,7 +54,8 @@ void run(WeaveArgs& a) {
     spdlog::info("{}: {} ends x {} picks, minimal repeat {} x {}{}", full.name, full.ends,
                  full.picks, repeat.ends, repeat.picks,
                  repeat.whole ? "" : " (the draft is not a whole number of repeats)");
-    // Round yarns interlace only if the spacing is at least sqrt(3) times the thickness.
+    // Yarns interlace only if the spacing is at least sqrt(3) times the thickness (for
+    // elliptical yarns too: in the contact metric they are round).
     double worst_cover = 0;
     for (int i = 0; i < draft.ends; ++i)
         worst_cover =
@@ -64,7 +65,7 @@ void run(WeaveArgs& a) {
             std::max(worst_cover, draft.weft_thickness[j] / draft.weft_spacing[j]);
     if (worst_cover > 1 / std::sqrt(3.0))
         spdlog::warn(
-            "threads up to {:.2f} times as thick as their spacing: round yarns "
+            "threads up to {:.2f} times as thick as their spacing: yarns "
             "interlace only below {:.2f}, so the relaxed cloth will be thicker than "
             "the draft's",
             worst_cover, 1 / std::sqrt(3.0));
@@ -83,7 +84,7 @@ void run(WeaveArgs& a) {
     }
     const double clearance = yarn::min_clearance(patch);
     if (clearance < 0.99)
-        spdlog::warn("yarn centerlines come within {:.3f} of their radius sums",
+        spdlog::warn("yarn centerlines come within {:.3f} of their half-width sums",
                      clearance);
 
     std::vector<yarn::PliedYarn> plies = yarn::ply_patch(patch, a.plies);
@@ -101,6 +102,7 @@ void run(WeaveArgs& a) {
         {"picks", a.layout.picks > 0 ? a.layout.picks : draft.picks},
         {"nodes_per_crossing", a.layout.nodes_per_crossing},
         {"crimp", a.layout.crimp},
+        {"flatness", a.layout.flatness},
         {"stretch", a.relax.stretch},
         {"bend", a.relax.bend},
         {"contact", a.relax.contact},
@@ -140,7 +142,10 @@ void add_weave_command(CLI::App& app) {
                     "Centerline nodes between two crossings")
         ->capture_default_str();
     cmd->add_option("--crimp", a->layout.crimp,
-                    "Initial crossing height, in half the two yarns' radius sum")
+                    "Initial crossing height, in half the two yarns' half-height sum")
+        ->capture_default_str();
+    cmd->add_option("--flatness", a->layout.flatness,
+                    "Yarn height / width, in [0.1, 1] (1: round yarns)")
         ->capture_default_str();
     cmd->add_option("--stretch", a->relax.stretch, "Stretching stiffness k_s")
         ->capture_default_str();

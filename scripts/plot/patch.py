@@ -15,7 +15,7 @@ KIND is (for now) only
         lines mark the period): that yarn as a tube in its colour with its centerline (black)
         and its plies' B-spline curves (thin, one colour each), the other yarns of the role as
         thin dashed grey centerlines, and the yarns of the other role as cross-sections
-        (circles of their radius) where they pass the first yarn's mean x (or y). All three
+        (ellipses of their width and height) where they pass the first yarn's mean x (or y). All three
         are to scale (equal aspect); band widths, set in points, are computed from the laid-out
         axes' data-to-points scale. The title gives params (the pattern first), the lattice
         and the relaxation (energy initial -> final, residual, iterations, converged).
@@ -23,7 +23,7 @@ KIND is (for now) only
 Schema loom.patch/1 (lengths in mm): {"schema", "units": "mm", "params": {...} (what made
 it), "lattice": {"a": [x, y, z], "b": [x, y, z]}, "relaxation": {"initial_energy", "energy",
 "residual", "iterations", "converged"}, "yarns": [{"role": "warp" | "weft", "thread",
-"color": [r, g, b] (linear RGB in [0, 1]), "radius", "period": [x, y, z] (the lattice
+"color": [r, g, b] (linear RGB in [0, 1]), "half_width", "half_height", "period": [x, y, z] (the lattice
 translation along the yarn: its centerline goes on as its copy translated by it),
 "centerline": [[x, y, z], ...] (one period), "helix_radius", "turns", "plies": [{"radius",
 "control_points": [[x, y, z], ...] (a uniform cubic B-spline: segment j uses points j..j+3,
@@ -50,7 +50,7 @@ from plot_common import (Parser, PlotError, finite_number, need_fields,  # noqa:
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
+from matplotlib.patches import Ellipse, Patch, Polygon  # noqa: E402
 import numpy as np  # noqa: E402
 
 SCHEMA = "loom.patch/1"
@@ -77,9 +77,10 @@ CELL_STYLE = {"color": "black", "linewidth": 0.9, "linestyle": (0, (5, 3)), "zor
 class Yarn:
     """One yarn of the patch; points in mm, colour in linear RGB."""
 
-    def __init__(self, role, thread, color, radius, period, centerline, plies, helix_radius,
-                 turns, where):
+    def __init__(self, role, thread, color, radius, half_height, period, centerline, plies,
+                 helix_radius, turns, where):
         self.role, self.thread, self.color, self.radius = role, thread, color, radius
+        self.half_height = half_height  # radius is the half-width
         self.period, self.centerline, self.plies = period, centerline, plies
         self.helix_radius, self.turns, self.where = helix_radius, turns, where
 
@@ -148,7 +149,8 @@ def _read_ply(obj, where: str) -> Ply:
 
 
 def _read_yarn(obj, where: str) -> Yarn:
-    need_fields(obj, "a yarn", ("role", "thread", "color", "radius", "period", "centerline"),
+    need_fields(obj, "a yarn",
+                ("role", "thread", "color", "half_width", "half_height", "period", "centerline"),
                 where)
     role = obj["role"]
     if role not in ROLES:
@@ -169,8 +171,8 @@ def _read_yarn(obj, where: str) -> Yarn:
         raise PlotError(f"plies must be an array ({where})")
     plies = [_read_ply(p, f"{where}, plies[{k}]") for k, p in enumerate(plies_value)]
     turns = obj.get("turns")
-    return Yarn(role, thread, color, _positive(obj["radius"], "radius", where), period,
-                centerline, plies, _optional_number(obj, "helix_radius", where),
+    return Yarn(role, thread, color, _positive(obj["half_width"], "half_width", where),
+                _positive(obj["half_height"], "half_height", where), period, centerline, plies, _optional_number(obj, "helix_radius", where),
                 turns if isinstance(turns, int) and not isinstance(turns, bool) else None,
                 where)
 
@@ -369,9 +371,10 @@ def side_view(ax, legend_ax, pf: PatchFile, role: str):
     for y in pf.role(other_role):
         fill = srgb(y.color)
         for p in crossings(y, across, at, lo - y.radius, hi + y.radius, copies):
-            sections.append(Circle((p[along], p[2]), y.radius, facecolor=fill,
-                                   edgecolor=outline_color(fill), linewidth=OUTLINE_PT))
-            radii.append(y.radius)
+            sections.append(Ellipse((p[along], p[2]), 2 * y.radius, 2 * y.half_height,
+                                    facecolor=fill, edgecolor=outline_color(fill),
+                                    linewidth=OUTLINE_PT))
+            radii.append((y.radius, y.half_height))
     for c in sections:
         c.set_zorder(2.5)
         ax.add_patch(c)
@@ -390,7 +393,7 @@ def side_view(ax, legend_ax, pf: PatchFile, role: str):
                       solid_joinstyle="round", zorder=3.1)
     ax.plot(window[:, along], window[:, 2], color="black", linewidth=0.9, zorder=4)
     handles.append(Patch(facecolor=fill, edgecolor=edge,
-                         label=f"{first.label} (radius {_mm(first.radius)} mm), its "
+                         label=f"{first.label} ({_mm(2 * first.radius)} x {_mm(2 * first.half_height)} mm), its "
                                "centerline black"))
     for k, ply in enumerate(first.plies):
         curve = periodic_window(bspline(ply.control), first.period, 1.5 * WRAP)
@@ -403,9 +406,9 @@ def side_view(ax, legend_ax, pf: PatchFile, role: str):
         ax.axvline(x, color="0.35", linewidth=0.7, linestyle=(0, (1, 2)), zorder=1)
 
     shown = window[(window[:, along] >= lo) & (window[:, along] <= hi), 2]
-    zs = [shown.min() - first.radius, shown.max() + first.radius]
+    zs = [shown.min() - first.half_height, shown.max() + first.half_height]
     for c in sections:
-        zs += [c.center[1] - c.radius, c.center[1] + c.radius]
+        zs += [c.center[1] - 0.5 * c.height, c.center[1] + 0.5 * c.height]
     zpad = 0.15 * (max(zs) - min(zs))
     ax.set_xlim(lo, hi)
     ax.set_ylim(min(zs) - zpad, max(zs) + zpad)
@@ -424,11 +427,12 @@ def side_view(ax, legend_ax, pf: PatchFile, role: str):
     ax.set_facecolor(BACKGROUND)
 
     def set_widths(scale: float) -> None:
-        width = 2 * first.radius * scale
+        width = 2 * first.half_height * scale
         tube.set_linewidth(max(width - 2 * OUTLINE_PT, 0.3 * width))
         outline.set_linewidth(width)
-        for c, radius in zip(sections, radii):  # the outline inside the radius too
-            c.set_radius(max(radius - 0.5 * OUTLINE_PT / scale, 0.5 * radius))
+        for c, (a, b) in zip(sections, radii):  # the outline inside the section too
+            c.set_width(2 * max(a - 0.5 * OUTLINE_PT / scale, 0.5 * a))
+            c.set_height(2 * max(b - 0.5 * OUTLINE_PT / scale, 0.5 * b))
 
     zlo, zhi = ax.get_ylim()
     return set_widths, (hi - lo) / (zhi - zlo), math.ceil(len(handles) / max(ncol, 1))

@@ -85,6 +85,26 @@ TEST(Plies, StraightYarnPliesAreTheHelicesOfEq7) {
     EXPECT_LT(std::atan2(s[1].y, s[1].x) - std::atan2(s[0].y, s[0].x), 0);
 }
 
+// Around a flattened yarn the helix is an ellipse: semi-axis R along n, aspect R along b.
+TEST(Plies, AspectMakesTheHelixElliptical) {
+    std::vector<Vec3d> axis = {{0, 0, 0}, {0, 0, 5}};
+    VertexFrames f = parallel_transport_frames(axis, Vec3d(1, 0, 0));
+    PlyParams pp;
+    pp.radius = 0.1;
+    pp.aspect = 2.5;
+    pp.pitch = 1.0;
+    double widest = 0, tallest = 0;
+    for (const Vec3d& q : ply_points(axis, f, pp, 1, 64)) {
+        EXPECT_NEAR(
+            std::pow(q.x / pp.radius, 2) + std::pow(q.y / (pp.aspect * pp.radius), 2), 1,
+            1e-12);
+        widest = std::max(widest, std::abs(q.y));
+        tallest = std::max(tallest, std::abs(q.x));
+    }
+    EXPECT_NEAR(widest, 0.25, 1e-3);
+    EXPECT_NEAR(tallest, 0.1, 1e-3);
+}
+
 TEST(Plies, UniformBsplineFitsAPlyWithinItsTolerance) {
     std::vector<Vec3d> axis;
     for (int i = 0; i <= 60; ++i) axis.emplace_back(i * 0.1, 0, 0.15 * std::sin(i * 0.2));

@@ -8,11 +8,13 @@
 namespace loom::yarn {
 namespace {
 
-Patch patch_of(const std::string& pattern, int ends = 0, int picks = 0, int nodes = 8) {
+Patch patch_of(const std::string& pattern, int ends = 0, int picks = 0, int nodes = 8,
+               double flatness = 1) {
     PatchLayout layout;
     layout.ends = ends;
     layout.picks = picks;
     layout.nodes_per_crossing = nodes;
+    layout.flatness = flatness;
     return initial_patch(builtin_draft(pattern), layout);
 }
 
@@ -28,8 +30,11 @@ TEST(Relax, InitialPlainPatchFollowsTheDrawdown) {
     EXPECT_LT(p.yarns[0].points[8].z(), 0);  // under pick 1
 }
 
-TEST(Relax, EnergyGradientMatchesFiniteDifferences) {
-    Patch p = patch_of("twill:2/1", 3, 3, 4);
+class RelaxGradient : public testing::TestWithParam<double> {};
+
+// Round yarns (flatness 1) and flattened ones, whose contact metric stretches z.
+TEST_P(RelaxGradient, EnergyGradientMatchesFiniteDifferences) {
+    Patch p = patch_of("twill:2/1", 3, 3, 4, GetParam());
     // Perturb so every term is active, and push two yarns into contact.
     for (PatchYarn& y : p.yarns)
         for (std::size_t k = 0; k < y.points.size(); ++k)
@@ -75,6 +80,37 @@ TEST(Relax, PlainWeaveRelaxesToASeamlessEquilibrium) {
     EXPECT_LT(p.yarns[0].points[8].z(), p.yarns[7].points[0].z());
 }
 
+INSTANTIATE_TEST_SUITE_P(Flatness, RelaxGradient, testing::Values(1.0, 0.45));
+
+// Flattened yarns: the relaxed plain weave keeps crossing yarns their half-heights apart
+// vertically and neighbours their half-widths apart in the plane, and is thinner than
+// the round one.
+TEST(Relax, FlattenedYarnsKeepTheirEllipticalCrossSections) {
+    auto thickness = [](const Patch& p) {
+        double top = -1e9, bottom = 1e9;
+        for (const PatchYarn& y : p.yarns)
+            for (const Eigen::Vector3d& q : y.points) {
+                top = std::max(top, q.z() + y.half_height);
+                bottom = std::min(bottom, q.z() - y.half_height);
+            }
+        return top - bottom;
+    };
+    Patch round = patch_of("plain", 4, 4), flat = patch_of("plain", 4, 4, 8, 0.5);
+    EXPECT_DOUBLE_EQ(flat.yarns[0].half_width, 0.25);
+    EXPECT_DOUBLE_EQ(flat.yarns[0].half_height, 0.125);
+    RelaxParams params;
+    ASSERT_TRUE(relax(round, params).converged);
+    RelaxReport r = relax(flat, params);
+    ASSERT_TRUE(r.converged) << "residual " << r.residual;
+    EXPECT_GE(min_clearance(flat), 1 - 1e-2);
+    EXPECT_LT(thickness(flat), 0.75 * thickness(round));
+    // Warp end 0 and pick 0 cross at node 0 of both: their vertical gap is at least the
+    // sum of the half-heights, and no more than 10 % beyond it (they touch).
+    const double gap = flat.yarns[0].points[0].z() - flat.yarns[4].points[0].z();
+    EXPECT_GE(gap, (1 - 1e-2) * 0.25);
+    EXPECT_LE(gap, 1.1 * 0.25);
+}
+
 TEST(Relax, RejectsBadParameters) {
     Patch p = patch_of("plain");
     RelaxParams params;
@@ -83,6 +119,8 @@ TEST(Relax, RejectsBadParameters) {
     params = RelaxParams{};
     params.stretch = std::nan("");
     EXPECT_THROW(relax(p, params), Error);
+    EXPECT_THROW(patch_of("plain", 2, 2, 8, 0.05), Error);
+    EXPECT_THROW(patch_of("plain", 2, 2, 8, std::nan("")), Error);
 }
 
 }  // namespace

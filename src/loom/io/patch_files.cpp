@@ -40,10 +40,12 @@ ordered_json patch_to_json(const yarn::Patch& patch,
         yarns.push_back({{"role", y.warp ? "warp" : "weft"},
                          {"thread", y.thread},
                          {"color", {y.color[0], y.color[1], y.color[2]}},
-                         {"radius", y.radius},
+                         {"half_width", y.half_width},
+                         {"half_height", y.half_height},
                          {"period", point(y.period.x(), y.period.y(), y.period.z())},
                          {"centerline", centerline},
                          {"helix_radius", i < plies.size() ? plies[i].helix_radius : 0.0},
+                         {"helix_width", i < plies.size() ? plies[i].helix_width : 0.0},
                          {"turns", i < plies.size() ? plies[i].turns : 0},
                          {"plies", ply_list}});
     }
@@ -96,7 +98,8 @@ std::string tube_obj(const yarn::Patch& patch, int sides) {
             Eigen::Vector3d v = t.cross(u);
             for (int s = 0; s < sides; ++s) {
                 double a = 2 * Pi * s / sides;
-                Eigen::Vector3d r = q + y.radius * (std::cos(a) * u + std::sin(a) * v);
+                Eigen::Vector3d r =
+                    q + y.half_width * std::cos(a) * u + y.half_height * std::sin(a) * v;
                 text += fmt::format("v {:.6g} {:.6g} {:.6g}\n", r.x(), r.y(), r.z());
             }
         }

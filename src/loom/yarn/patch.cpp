@@ -19,6 +19,9 @@ Patch initial_patch(const WeaveDraft& draft, const PatchLayout& layout) {
             "nodes per crossing must be in [2, 64]", "weave");
     require(std::isfinite(layout.crimp) && layout.crimp >= 0 && layout.crimp <= 4,
             "crimp must be in [0, 4]", "weave");
+    require(
+        std::isfinite(layout.flatness) && layout.flatness >= 0.1 && layout.flatness <= 1,
+        "yarn flatness (height / width) must be in [0.1, 1]", "weave");
 
     // A patch tiles only if it holds whole repeats of the draft in both directions.
     require(
@@ -49,8 +52,8 @@ Patch initial_patch(const WeaveDraft& draft, const PatchLayout& layout) {
     const int m = layout.nodes_per_crossing;
     // Height of the warp (or weft) at the crossing of end i and pick j.
     auto height = [&](int i, int j, bool warp) {
-        double r =
-            0.5 * (draft.warp_thickness[end(i)] + draft.weft_thickness[pick(j)]) / 2;
+        double r = 0.5 * layout.flatness
+                   * (draft.warp_thickness[end(i)] + draft.weft_thickness[pick(j)]) / 2;
         bool up = draft.over(end(i), pick(j)) == warp;
         return (up ? 1.0 : -1.0) * layout.crimp * r;
     };
@@ -63,8 +66,9 @@ Patch initial_patch(const WeaveDraft& draft, const PatchLayout& layout) {
         yarn.warp = warp;
         yarn.thread = warp ? end(t) : pick(t);
         yarn.color = warp ? draft.warp_colors[end(t)] : draft.weft_colors[pick(t)];
-        yarn.radius =
+        yarn.half_width =
             0.5 * (warp ? draft.warp_thickness[end(t)] : draft.weft_thickness[pick(t)]);
+        yarn.half_height = layout.flatness * yarn.half_width;
         yarn.period = warp ? p.lattice_b : p.lattice_a;
         for (int c = 0; c < n; ++c) {
             const double h0 = warp ? height(t, c, true) : height(c, t, false);

@@ -15,7 +15,9 @@ struct PatchYarn {
     bool warp = true;  ///< warp yarns run along y, weft yarns along x
     int thread = 0;    ///< end (warp) or pick (weft) index in the draft
     RGB color{1};
-    double radius = 0;                    ///< mm
+    /// The cross-section is an ellipse: half its width in the cloth plane and half its
+    /// height along the cloth normal (z), mm; half_height <= half_width.
+    double half_width = 0, half_height = 0;
     std::vector<Eigen::Vector3d> points;  ///< centerline nodes, mm
     Eigen::Vector3d period;               ///< lattice translation along the yarn
 };
@@ -33,12 +35,15 @@ struct PatchLayout {
     /// Height of a yarn above / below the cloth mid-plane where it crosses over / under,
     /// as a fraction of the sum of the two crossing yarns' radii over two (1: touching).
     double crimp = 1.0;
+    /// Yarn height / width: 1 for round yarns, less for yarns flattened by the weave.
+    double flatness = 1.0;
 };
 
 /// \brief The initial patch of \p draft (tiled to the requested size): warp end i at
 /// x = its cumulative spacing, pick j at y likewise, each yarn a smooth curve that passes
-/// over or under every crossing per the drawdown, at height +-crimp (r_warp + r_weft) /
-/// 2; yarn radius half the thread's thickness. Throws Error for sizes outside [1, 512]
+/// over or under every crossing per the drawdown, at height +-crimp (h_warp + h_weft) /
+/// 2 with h the half-heights; yarn half-width half the thread's thickness, half-height
+/// that times the flatness. Throws Error for sizes outside [1, 512]
 /// and for sizes that are not whole multiples of the draft (the patch would not tile).
 Patch initial_patch(const WeaveDraft& draft, const PatchLayout& layout);
 

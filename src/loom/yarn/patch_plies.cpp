@@ -30,12 +30,15 @@ std::vector<PliedYarn> ply_patch(const Patch& patch, const PlyLayout& layout) {
         const Vec3d period(y.period.x(), y.period.y(), y.period.z());
         PliedYarn plied;
         const double s = std::sin(Pi / layout.count);
-        plied.ply_radius = layout.count == 1 ? y.radius : y.radius * s / (1 + s);
-        plied.helix_radius = y.radius - plied.ply_radius;
+        plied.ply_radius =
+            layout.count == 1 ? y.half_height : y.half_height * s / (1 + s);
+        plied.helix_radius = y.half_height - plied.ply_radius;
+        plied.helix_width = layout.count == 1 ? 0 : y.half_width - plied.ply_radius;
         PlyParams pp;
         pp.count = layout.count;
         pp.radius = plied.helix_radius;
-        pp.pitch = layout.pitch != 0 ? layout.pitch : 8 * y.radius;
+        pp.aspect = plied.helix_radius > 0 ? plied.helix_width / plied.helix_radius : 1.0;
+        pp.pitch = layout.pitch != 0 ? layout.pitch : 8 * y.half_width;
         pp.ply_radius = plied.ply_radius;
         VertexFrames frames = periodic_frames(points, period, Vec3d(0, 0, 1));
         for (int k = 0; k < layout.count; ++k) {

@@ -20,7 +20,8 @@ struct PlyLayout {
 
 /// The plies of one patch yarn, as periodic uniform B-splines.
 struct PliedYarn {
-    double helix_radius = 0;  ///< R_ply
+    double helix_radius = 0;  ///< R_ply: the helix's semi-axis along the cloth normal
+    double helix_width = 0;   ///< the helix's semi-axis in the cloth plane
     double ply_radius = 0;    ///< each ply's tube radius
     int turns = 0;            ///< whole turns per period
     std::vector<BsplineFit>
@@ -28,9 +29,13 @@ struct PliedYarn {
 };
 
 /// \brief K plies around every yarn of \p patch: ply tubes of radius
-/// r = R sin(pi/K) / (1 + sin(pi/K)) packed in the yarn radius R on a helix of radius
-/// R - r (for K = 1 the yarn itself), frames by periodic parallel transport with z as
-/// the cloth normal, fitted as periodic uniform cubic B-splines that tile with the patch.
+/// r = h sin(pi/K) / (1 + sin(pi/K)) packed in the yarn's half-height h, on an
+/// elliptical helix of semi-axes h - r along the cloth normal and w - r in the cloth
+/// plane (w the half-width; a circle of radius R - r for round yarns), so the plies fill
+/// the yarn's cross-section. K = 1 is the yarn itself, a round tube of radius h. Frames
+/// by periodic parallel transport with z as the cloth normal (the frame normal stays near
+/// z, the binormal in the cloth plane); fitted as periodic uniform cubic B-splines that
+/// tile with the patch.
 std::vector<PliedYarn> ply_patch(const Patch& patch, const PlyLayout& layout);
 
 }  // namespace loom::yarn

@@ -63,8 +63,8 @@ std::vector<Vec3d> ply_points(std::span<const Vec3d> centerline,
                               int per_turn) {
     require(p.count >= 1 && k >= 0 && k < p.count, "ply index out of range", "plies");
     require(std::isfinite(p.pitch) && p.pitch != 0 && std::isfinite(p.radius)
-                && p.radius >= 0,
-            "ply pitch must be non-zero and radius >= 0", "plies");
+                && p.radius >= 0 && std::isfinite(p.aspect) && p.aspect > 0,
+            "ply pitch must be non-zero, radius >= 0 and aspect > 0", "plies");
     require(per_turn >= 4 && per_turn <= 4096, "samples per turn must be in [4, 4096]",
             "plies");
     const std::size_t n = centerline.size();
@@ -78,7 +78,8 @@ std::vector<Vec3d> ply_points(std::span<const Vec3d> centerline,
         Vec3d nn = normalize(m - t * dot(m, t)), bb = cross(t, nn);
         double angle = 2 * Pi * z / p.pitch + phase0;
         return centerline[i] + (centerline[j] - centerline[i]) * s
-               + nn * (p.radius * std::cos(angle)) + bb * (p.radius * std::sin(angle));
+               + nn * (p.radius * std::cos(angle))
+               + bb * (p.radius * p.aspect * std::sin(angle));
     };
     std::vector<Vec3d> out;
     double z = 0;

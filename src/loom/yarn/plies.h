@@ -32,13 +32,17 @@ Vec3d parallel_transport(const Vec3d& v, const Vec3d& from, const Vec3d& to);
 struct PlyParams {
     int count = 2;        ///< K plies, evenly spaced in phase
     double radius = 0.2;  ///< R_ply: helix radius (same length unit as the centerline)
+    /// The helix's semi-axis along the binormal over R_ply (its semi-axis along the
+    /// normal): 1 for a circular helix, more for plies around a flattened yarn.
+    double aspect = 1;
     double pitch = 2.0;  ///< alpha_ply: centerline length per turn; its sign is the twist
     double phase = 0;    ///< theta_ply of ply 0, radians
     double ply_radius = 0.2;  ///< the radius of each ply's tube
 };
 
 /// \brief Points of ply \p k, C(z) = Y(z) + S_x(z) n(z) + S_y(z) b(z) (eq. 9), with
-/// S = R_ply (cos, sin)(2 pi z / alpha_ply + theta_ply + 2 pi k / K) (eq. 7), z the arc
+/// S = R_ply (cos, aspect sin)(2 pi z / alpha_ply + theta_ply + 2 pi k / K) (eq. 7, with
+/// an elliptical helix for aspect != 1), z the arc
 /// length of the centerline Y. Y and the vertex frames (\p frames) are interpolated
 /// linearly along each segment (n re-orthogonalised), sampled \p per_turn times per turn
 /// and at every vertex.

@@ -47,6 +47,14 @@ T bending(const Eigen::Matrix<T, 3, 1>& a, const Eigen::Matrix<T, 3, 1>& b,
 }
 
 /// The minimum-image difference a - b in the patch's (axis-aligned) lattice.
+/// \brief The contact metric of two yarns with elliptical cross-sections: z stretched by
+/// (w_a + w_b) / (h_a + h_b), in which the two ellipses' sum is a circle of radius
+/// w_a + w_b. Exact for yarns lying in the cloth plane, both for a crossing (the vertical
+/// gap must be h_a + h_b) and for neighbours side by side (w_a + w_b); 1 for round yarns.
+V3 contact_scale(const PatchYarn& a, const PatchYarn& b) {
+    return {1, 1, (a.half_width + b.half_width) / (a.half_height + b.half_height)};
+}
+
 V3 minimum_image(V3 d, const Patch& p) {
     const double lx = p.lattice_a.x(), ly = p.lattice_b.y();
     d.x() -= lx * std::round(d.x() / lx);
@@ -216,12 +224,12 @@ double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest
             add(yi, k, V3(0, 0, 2 * params.plane * mean));
     }
     // Contact between segments of different yarns: a cubic penalty on how far their
-    // centerlines come inside (1 + margin)(r_a + r_b), at the closest points (whose
+    // centerlines come inside (1 + margin)(w_a + w_b), at the closest points (whose
     // derivative with respect to the end points is the distance gradient shared by the
-    // closest-point weights).
+    // closest-point weights), measured in the pair's contact metric (contact_scale).
     double max_radius = 0, max_segment = 0;
     for (std::size_t yi = 0; yi < p.yarns.size(); ++yi) {
-        max_radius = std::max(max_radius, p.yarns[yi].radius);
+        max_radius = std::max(max_radius, p.yarns[yi].half_width);
         for (double l : rest[yi]) max_segment = std::max(max_segment, l);
     }
     const double reach = 2 * max_radius * (1 + params.contact_margin) + 2 * max_segment;
@@ -233,14 +241,18 @@ double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest
         const V3 shift = minimum_image(q0 - p0, p) - (q0 - p0);
         q0 += shift;
         q1 += shift;
-        auto [s, t] = closest_parameters(p0, p1, q0, q1);
-        V3 d = (p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t);
+        const V3 metric = contact_scale(ya, yb);
+        auto [s, t] =
+            closest_parameters(metric.cwiseProduct(p0), metric.cwiseProduct(p1),
+                               metric.cwiseProduct(q0), metric.cwiseProduct(q1));
+        V3 d = metric.cwiseProduct((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t));
         double dist = d.norm();
-        double delta = (ya.radius + yb.radius) * (1 + params.contact_margin) - dist;
+        double delta =
+            (ya.half_width + yb.half_width) * (1 + params.contact_margin) - dist;
         if (delta <= 0 || dist <= 0) return;
         energy += params.contact * delta * delta * delta / 3;
-        V3 g =
-            d * (-params.contact * delta * delta / dist);  // d energy / d closest point
+        // d energy / d closest point, through the metric.
+        V3 g = metric.cwiseProduct(d * (-params.contact * delta * delta / dist));
         add(a.yarn, a.index, g * (1 - s));
         add(a.yarn, a.index + 1, g * s);
         add(b.yarn, b.index, -g * (1 - t));
@@ -393,7 +405,8 @@ double min_clearance(const Patch& p) {
     for (std::size_t a = 0; a < p.yarns.size(); ++a)
         for (std::size_t b = a + 1; b < p.yarns.size(); ++b) {
             const PatchYarn &ya = p.yarns[a], &yb = p.yarns[b];
-            const double sum = ya.radius + yb.radius;
+            const double sum = ya.half_width + yb.half_width;
+            const V3 metric = contact_scale(ya, yb);
             for (long i = 0; i < long(ya.points.size()); ++i) {
                 V3 p0 = node(ya, i), p1 = node(ya, i + 1);
                 for (long j = 0; j < long(yb.points.size()); ++j) {
@@ -403,8 +416,12 @@ double min_clearance(const Patch& p) {
                     if ((p0 - q0 - shift).norm()
                         > 4 * sum + (p1 - p0).norm() + (q1 - q0).norm())
                         continue;
-                    best = std::min(
-                        best, segment_distance(p0, p1, q0 + shift, q1 + shift) / sum);
+                    best =
+                        std::min(best, segment_distance(metric.cwiseProduct(p0),
+                                                        metric.cwiseProduct(p1),
+                                                        metric.cwiseProduct(q0 + shift),
+                                                        metric.cwiseProduct(q1 + shift))
+                                           / sum);
                 }
             }
         }

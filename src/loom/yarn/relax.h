@@ -12,10 +12,12 @@ namespace loom::yarn {
 struct RelaxParams {
     double stretch = 1.0;  ///< k_s: E = k_s l0 (l / l0 - 1)^2 per segment
     double bend = 0.05;    ///< k_b: E = k_b |kappa b|^2 / l_bar per node (mm^2)
-    /// k_c: E = k_c delta^2 / 2 per pair of segments of different yarns whose centerlines
-    /// come delta inside (1 + margin)(r_a + r_b)
+    /// k_c: E = k_c delta^3 / 3 per pair of segments of different yarns whose centerlines
+    /// come delta inside (1 + margin)(w_a + w_b), w the half-widths, distances measured
+    /// with z stretched by (w_a + w_b) / (h_a + h_b) for elliptical yarns (h the
+    /// half-heights), so that crossing yarns keep h_a + h_b apart vertically
     double contact = 3000;
-    double contact_margin = 0.01;  ///< contact starts at (1 + margin)(r_a + r_b)
+    double contact_margin = 0.01;  ///< contact starts at (1 + margin)(w_a + w_b)
     double contraction = 0.9;      ///< rest length / initial length: the weaving tension
     /// k_p: E = k_p n zbar^2 per yarn of n nodes and mean height zbar. A periodic patch
     /// of a free sheet has soft out-of-plane undulations (whole yarns drifting up or down
@@ -58,8 +60,9 @@ RelaxReport relax(Patch& patch, const RelaxParams& params,
                   const std::atomic<bool>* stop = nullptr);
 
 /// The smallest distance between the centerline polylines of two different yarns (over
-/// the periodic images), divided by the sum of their radii: >= 1 without
-/// interpenetration.
+/// the periodic images, in the contact metric of RelaxParams::contact), divided by the
+/// sum of their half-widths: >= 1 without interpenetration (for round yarns, the
+/// distance over the sum of the radii).
 double min_clearance(const Patch& patch);
 
 }  // namespace loom::yarn
