@@ -35,6 +35,10 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenEXR 3 REQUIRED)
+find_package(pugixml REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
 # One target per module; dependencies point one way (DESIGN.md).
 add_subdirectory(src/loom/core)
@@ -43,6 +47,7 @@ add_subdirectory(src/loom/fiber)
 add_subdirectory(src/loom/sim2d)
 add_subdirectory(src/loom/fit)
 add_subdirectory(src/loom/yarn)
+add_subdirectory(src/loom/render)
 add_subdirectory(src/loom/io)
 add_subdirectory(apps/loom)
 

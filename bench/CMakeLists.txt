@@ -1,3 +1,7 @@
 add_executable(loom_bench chiang_bench.cpp fit_bench.cpp sim2d_bench.cpp)
 target_link_libraries(loom_bench PRIVATE loom_fiber loom_fit loom_sim2d benchmark::benchmark_main
     loom_warnings)
+
+# End-to-end render benchmark (a plain program: one run is seconds long).
+add_executable(render_hairball render_hairball.cpp)
+target_link_libraries(render_hairball PRIVATE loom_render loom_warnings)

@@ -14,7 +14,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(
     build-essential cmake ninja-build pkg-config clang-format
     libtbb-dev libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
-    libpcg-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
+    libpcg-cpp-dev libembree-dev libopenexr-dev libimath-dev libstb-dev libpugixml-dev
+    libgtest-dev libgmock-dev libbenchmark-dev
     python3-matplotlib python3-numpy
 )
 

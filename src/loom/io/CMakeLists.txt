@@ -1,11 +1,17 @@
 # The only module (with apps) that reads and writes files and text.
 add_library(loom_io STATIC
     circles_file.cpp  circles_file.h
+    curve_file.cpp    curve_file.h
     fit_json.cpp      fit_json.h
+    image_file.cpp    image_file.h
     json_read.cpp     json_read.h
+    mesh_file.cpp     mesh_file.h
     patch_files.cpp   patch_files.h
+    scene_xml.cpp     scene_xml.h
     sim2d_json.cpp    sim2d_json.h
     wif_file.cpp      wif_file.h
 )
-target_link_libraries(loom_io PUBLIC loom_sim2d loom_fit loom_yarn loom_core
-    nlohmann_json::nlohmann_json PRIVATE loom_warnings)
+target_link_libraries(loom_io PUBLIC loom_sim2d loom_fit loom_yarn loom_render loom_core
+    nlohmann_json::nlohmann_json PRIVATE pugixml::pugixml loom_warnings)
+target_link_libraries(loom_io PRIVATE OpenEXR::OpenEXR)
+target_include_directories(loom_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})

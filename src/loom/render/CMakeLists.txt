@@ -1,0 +1,16 @@
+add_library(loom_render STATIC
+    accel.cpp         accel.h
+    camera.cpp        camera.h
+    curve_split.cpp   curve_split.h
+    emitters.cpp      emitters.h
+    hair_ball.cpp     hair_ball.h
+                      image.h
+    light.cpp         light.h
+    material.cpp      material.h
+    path_tracer.cpp   path_tracer.h
+                      scene.h
+                      shape_data.h
+    surface_bsdf.cpp  surface_bsdf.h
+)
+target_link_libraries(loom_render PUBLIC loom_fiber loom_yarn loom_math loom_core
+    PRIVATE embree loom_warnings)

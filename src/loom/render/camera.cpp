@@ -1,0 +1,43 @@
+#include <cmath>
+
+#include <loom/core/error.h>
+#include <loom/render/camera.h>
+
+namespace loom::render {
+
+Camera::Camera(const CameraDesc& desc)
+    : m_width(float(desc.width)), m_height(float(desc.height)) {
+    require(desc.width >= 1 && desc.height >= 1 && desc.width <= 16384
+                && desc.height <= 16384,
+            "film size must be 1 to 16384 pixels per side", "film");
+    require(std::isfinite(desc.fov_deg) && desc.fov_deg > 0 && desc.fov_deg < 180,
+            "fov must be in (0, 180) degrees", "sensor");
+    require(desc.to_world.allFinite(), "camera transform must be finite", "sensor");
+    const float t = std::tan(float(desc.fov_deg * Pi / 360));
+    const float aspect = m_width / m_height;
+    m_tan_x = desc.fov_along_x ? t : t * aspect;
+    m_tan_y = desc.fov_along_x ? t / aspect : t;
+    m_rotation = desc.to_world.topLeftCorner<3, 3>().cast<float>();
+    m_origin = desc.to_world.topRightCorner<3, 1>().cast<float>();
+}
+
+void Camera::generate(Point2f film, Point3f* origin, Vec3f* direction) const {
+    const Eigen::Vector3f local((1 - 2 * film.x / m_width) * m_tan_x,
+                                (1 - 2 * film.y / m_height) * m_tan_y, 1);
+    const Eigen::Vector3f d = (m_rotation * local).normalized();
+    *origin = {m_origin.x(), m_origin.y(), m_origin.z()};
+    *direction = {d.x(), d.y(), d.z()};
+}
+
+Point2f sample_pixel_filter(PixelFilter filter, Rng& rng) {
+    if (filter == PixelFilter::Box) return {rng.uniform_float(), rng.uniform_float()};
+    // Box-Muller pairs until both fall within the truncation radius (99.99 % first try).
+    for (;;) {
+        const float r = 0.5f * std::sqrt(-2 * std::log(1 - rng.uniform_float()));
+        const float a = 2 * float(Pi) * rng.uniform_float();
+        const float x = r * std::cos(a), y = r * std::sin(a);
+        if (std::abs(x) <= 2 && std::abs(y) <= 2) return {0.5f + x, 0.5f + y};
+    }
+}
+
+}  // namespace loom::render

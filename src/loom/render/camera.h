@@ -1,0 +1,31 @@
+#pragma once
+
+#include <loom/core/rng.h>
+#include <loom/render/scene.h>
+
+namespace loom::render {
+
+/// \brief Primary rays of a pinhole camera (Mitsuba's `perspective`, see CameraDesc):
+/// film position (x, y) in pixels, (0, 0) the top-left corner, maps to the local
+/// direction ((1 - 2x/W) tan(fov_x / 2), (1 - 2y/H) tan(fov_y / 2), 1), so that the
+/// image's left is the camera's +x and its top is +y.
+class Camera {
+public:
+    explicit Camera(const CameraDesc& desc);
+
+    /// Origin and unit direction of the ray through film position \p film.
+    void generate(Point2f film, Point3f* origin, Vec3f* direction) const;
+
+private:
+    Eigen::Matrix3f m_rotation;
+    Eigen::Vector3f m_origin;
+    float m_tan_x, m_tan_y, m_width, m_height;
+};
+
+/// \brief An offset in pixels from a pixel's corner for one sample, drawn from \p filter
+/// (filter importance sampling: every sample has weight 1 and lands in its own pixel's
+/// estimate, so tiles are independent). Box: uniform in the pixel; gaussian: the pixel
+/// centre plus a normal offset of standard deviation 0.5, truncated at 2.
+Point2f sample_pixel_filter(PixelFilter filter, Rng& rng);
+
+}  // namespace loom::render
