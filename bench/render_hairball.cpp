@@ -2,9 +2,12 @@
 // 0.02 on spheres of radius 0.75-1, Chiang fibers, a constant environment of radiance 1,
 // 256 x 256 at 64 spp, box filter, Mitsuba max_depth 11 (pbrt's maxdepth 10).
 //
-//   build/bench/render_hairball [--threads N] [--spp N] [--out image.pfm]
+//   build/bench/render_hairball [--threads N] [--spp N] [--curves N] [--rr-depth N]
+//                               [--out IMAGE.exr|.pfm]
+//   build/bench/render_hairball --write-curves FILE [--curves N]
 //
-// Prints wall time, camera samples per second and the peak resident memory.
+// Prints wall time, camera samples per second and the peak resident memory. The second
+// form writes the ball as a Mitsuba 3 bsplinecurve text file instead (scenes/hairball).
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -13,6 +16,7 @@
 
 #include <loom/core/parallel.h>
 #include <loom/core/timer.h>
+#include <loom/io/image_file.h>
 #include <loom/render/hair_ball.h>
 #include <loom/render/path_tracer.h>
 
@@ -29,10 +33,28 @@ double peak_rss_mb() {
 int main(int argc, char** argv) {
     using namespace loom;
     using namespace loom::render;
-    int threads = 0, spp = 64;
+    int threads = 0, spp = 64, rr_depth = 5;
+    HairBallParams ball;
+    std::string curves_out, image_out;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--threads")) threads = std::stoi(argv[i + 1]);
         if (!std::strcmp(argv[i], "--spp")) spp = std::stoi(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--curves")) ball.curves = std::stoi(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--rr-depth")) rr_depth = std::stoi(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--write-curves")) curves_out = argv[i + 1];
+        if (!std::strcmp(argv[i], "--out")) image_out = argv[i + 1];
+    }
+    if (!curves_out.empty()) {
+        const CurveSet set = make_hair_ball(ball);
+        std::FILE* f = std::fopen(curves_out.c_str(), "w");
+        if (!f) return 2;
+        for (std::size_t c = 0; c < set.strand_count(); ++c) {
+            for (std::uint32_t i = set.strand_begin[c]; i < set.strand_end(c); ++i)
+                std::fprintf(f, "%.7g %.7g %.7g %.7g\n", set.points[i].x, set.points[i].y,
+                             set.points[i].z, set.radii[i]);
+            std::fprintf(f, "\n");
+        }
+        return std::fclose(f) == 0 ? 0 : 2;
     }
     set_thread_count(threads);
     Timer timer;
@@ -46,15 +68,17 @@ int main(int argc, char** argv) {
     s.camera.filter = PixelFilter::Box;
     s.spp = spp;
     s.max_depth = 11;
+    s.rr_depth = rr_depth;
     fiber::ChiangParams<Float, 3> p;
     p.sigma_a = RGB(0.545f, 0.906f, 1.781f);
     p.eta = 1.55f;
     p.beta_m = p.beta_n = 0.3f;
     p.alpha = 2;
     s.materials.push_back(FiberMaterial{fiber::ChiangBcsdf<Float, 3>(p)});
-    s.shapes.push_back({make_hair_ball({}), 0, RGB(0)});
+    s.shapes.push_back({make_hair_ball(ball), 0, RGB(0)});
     s.lights.push_back(ConstantLight{RGB(1)});
     const RenderResult r = loom::render::render(s, {.seed = 1, .progress = false});
+    if (!image_out.empty()) io::write_image(image_out, r.image);
     double mean = 0;
     for (const auto& px : r.image.pixels) mean += (px[0] + px[1] + px[2]) / 3;
     mean /= double(r.image.pixels.size());

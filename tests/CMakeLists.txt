@@ -52,18 +52,19 @@ loom_test_suite(yarn_tests LABEL fast
     LIBS loom_yarn)
 
 loom_test_suite(render_tests LABEL fast
-    SOURCES render/render_test.cpp
+    SOURCES render/light_test.cpp render/render_test.cpp
     LIBS loom_render)
 
 loom_test_suite(io_tests LABEL fast
     SOURCES io/circles_file_test.cpp io/curve_file_test.cpp io/fit_json_test.cpp
-            io/image_file_test.cpp io/mesh_file_test.cpp io/scene_xml_test.cpp
-            io/sim2d_json_test.cpp io/sim2d_read_test.cpp io/wif_file_test.cpp
+            io/image_file_test.cpp io/mesh_file_test.cpp io/scene_build_test.cpp
+            io/scene_xml_test.cpp io/sim2d_json_test.cpp io/sim2d_read_test.cpp
+            io/wif_file_test.cpp
     LIBS loom_io OpenEXR::OpenEXR)
 
 loom_test_suite(app_tests LABEL fast
-    SOURCES apps/cli_test.cpp
-    LIBS loom_core nlohmann_json::nlohmann_json)
+    SOURCES apps/cli_render_test.cpp apps/cli_test.cpp
+    LIBS loom_io loom_core nlohmann_json::nlohmann_json)
 target_compile_definitions(app_tests PRIVATE LOOM_EXE="$<TARGET_FILE:loom>")
 add_dependencies(app_tests loom)
 

@@ -12,35 +12,15 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "support/cli_run.h"
+
 namespace {
 
-struct CliRun {
-    int exit_code;
-    std::string out, err;
-};
+using loom::test::CliRun;
+using loom::test::expect_one_line_error;
 
 CliRun run(const std::string& args) {
-    std::filesystem::path err_file = std::filesystem::temp_directory_path()
-                                     / ("loom_cli_err_" + std::to_string(::getpid()));
-    std::string cmd = std::string(LOOM_EXE) + " " + args + " 2>" + err_file.string();
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    CliRun r{-1, {}, {}};
-    char buf[4096];
-    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;)
-        r.out.append(buf, n);
-    int status = ::pclose(pipe);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(err_file);
-    r.err.assign(std::istreambuf_iterator<char>(in), {});
-    std::filesystem::remove(err_file);
-    return r;
-}
-
-void expect_one_line_error(const CliRun& r, const std::string& fragment) {
-    EXPECT_EQ(r.exit_code, 2) << r.err;
-    EXPECT_EQ(r.err.rfind("loom: error: ", 0), 0u) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+    return loom::test::run_loom(args);
 }
 
 }  // namespace

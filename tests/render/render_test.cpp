@@ -252,6 +252,38 @@ TEST_P(HairFurnace, NonAbsorbingFibersRenderToTheEnvironment) {
 
 INSTANTIATE_TEST_SUITE_P(Width, HairFurnace, testing::Values(0.02f, 0.002f));
 
+/// The mean over the pixels that see fibers (the background is exactly 1).
+double fiber_pixel_mean(const Image& img) {
+    double mean = 0;
+    int count = 0;
+    for (const auto& p : img.pixels) {
+        if (p[0] == 1 && p[1] == 1 && p[2] == 1) continue;
+        mean += (p[0] + p[1] + p[2]) / 3.0;
+        ++count;
+    }
+    return count > 0 ? mean / count : -1;
+}
+
+// The supplement's energy test (Fig. 9) in the renderer: a thread BCSDF whose lobe
+// energies sum to 1 at sigma_a = 0 renders to the environment, within noise, and is
+// never brighter; with lobes summing to 0.8 the ball is visibly darker.
+TEST(PathTracer, ThreadBcsdfFurnaceIsNoBrighterThanTheEnvironment) {
+    fiber::ThreadParams<Float, 3> t;
+    t.scale.lambda = {0.25f, 0.55f, 0.2f};
+    Scene s = hair_scene(0.02f, 1500, fiber::ThreadBcsdf<Float, 3>(t));
+    s.spp = 128;
+    const double full = fiber_pixel_mean(render(s, {.seed = 4, .progress = false}).image);
+    EXPECT_NEAR(full, 1, 0.025);
+    EXPECT_LT(full, 1.025);
+    t.scale.lambda = {0.2f, 0.44f, 0.16f};
+    s.materials[0] = FiberMaterial{fiber::ThreadBcsdf<Float, 3>(t)};
+    s.spp = 32;
+    const double lossy =
+        fiber_pixel_mean(render(s, {.seed = 4, .progress = false}).image);
+    EXPECT_LT(lossy, 0.9);
+    EXPECT_GT(lossy, 0.3);
+}
+
 TEST(PathTracer, SameImageAtAnyThreadCount) {
     fiber::ChiangParams<Float, 3> p;
     p.sigma_a = RGB(0.5f, 0.9f, 1.7f);

@@ -7,6 +7,7 @@ add_library(loom_io STATIC
     json_read.cpp     json_read.h
     mesh_file.cpp     mesh_file.h
     patch_files.cpp   patch_files.h
+    scene_build.cpp   scene_build.h
     scene_xml.cpp     scene_xml.h
     sim2d_json.cpp    sim2d_json.h
     wif_file.cpp      wif_file.h

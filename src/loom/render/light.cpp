@@ -93,7 +93,11 @@ float EnvMapLight::pdf(const Vec3f& direction) const {
     const int w = m_image.width, h = m_image.height;
     const int x = std::min(int(uv.x * float(w)), w - 1);
     const int y = std::min(int(uv.y * float(h)), h - 1);
-    const float sin_theta = std::sin(float(Pi) * uv.y);
+    // sin(theta) from the direction itself: acos loses it near the poles.
+    const Eigen::Vector3f d =
+        (m_to_local * Eigen::Vector3f(direction.x, direction.y, direction.z))
+            .normalized();
+    const float sin_theta = std::hypot(d.x(), d.z());
     if (!(sin_theta > 0)) return 0;
     return m_weight[std::size_t(y) * std::size_t(w) + std::size_t(x)] / m_total * float(w)
            * float(h) / (2 * float(Pi) * float(Pi) * sin_theta);

@@ -181,6 +181,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
     const int spp = options.spp > 0 ? options.spp : scene.spp;
     require(spp >= 1 && spp <= (1 << 20), fmt::format("{} samples per pixel", spp),
             "render");
+    const std::uint64_t seed = options.seed.value_or(scene.seed);
     const Camera camera(scene.camera);
     const PathTracer tracer(scene);
     const int w = scene.camera.width, h = scene.camera.height, tile = 16;
@@ -198,8 +199,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
                       ty = int(index / std::uint64_t(tiles_x));
             for (int y = ty * tile; y < std::min(h, (ty + 1) * tile); ++y)
                 for (int x = tx * tile; x < std::min(w, (tx + 1) * tile); ++x) {
-                    Rng rng(options.seed,
-                            std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x));
+                    Rng rng(seed, std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x));
                     RGB sum(0);
                     for (int s = 0; s < spp; ++s) {
                         const Point2f off = sample_pixel_filter(scene.camera.filter, rng);

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
 
 #include <loom/core/rng.h>
 #include <loom/render/accel.h>
@@ -33,8 +34,8 @@ private:
 
 /// Settings of one image render.
 struct RenderOptions {
-    std::uint64_t seed = 0;
-    int spp = 0;                              ///< 0: the scene's
+    std::optional<std::uint64_t> seed = std::nullopt;  ///< nullopt: the scene's
+    int spp = 0;                                       ///< 0: the scene's
     const std::atomic<bool>* stop = nullptr;  ///< set to stop after the running tiles
     bool progress = true;
 };

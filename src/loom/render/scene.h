@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <variant>
 #include <vector>
 
@@ -47,6 +48,7 @@ struct CameraDesc {
 struct Scene {
     CameraDesc camera;
     int spp = 16;
+    std::uint64_t seed = 0;  ///< of the sampler
     /// Longest path in vertices, Mitsuba's convention: 1 shows emitters only, 2 adds
     /// direct lighting; -1 is unbounded.
     int max_depth = -1;

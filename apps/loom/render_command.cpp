@@ -1,0 +1,91 @@
+// loom render: a Mitsuba 3 scene (Loom's subset, docs/scenes.md) through the path tracer.
+
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <loom/core/error.h>
+#include <loom/core/interrupt.h>
+#include <loom/core/parallel.h>
+#include <loom/io/image_file.h>
+#include <loom/io/scene_build.h>
+#include <loom/render/path_tracer.h>
+
+#include "commands.h"
+
+namespace loom::app {
+
+namespace {
+
+struct RenderArgs {
+    std::string scene, out = "render.exr";
+    std::vector<std::string> defines;
+    int spp = 0;
+    std::int64_t seed = -1;
+    bool no_preview = false;
+};
+
+io::SceneDefines parse_defines(const std::vector<std::string>& defines) {
+    io::SceneDefines out;
+    for (const std::string& d : defines) {
+        const std::size_t eq = d.find('=');
+        require(eq != std::string::npos && eq > 0,
+                fmt::format("-D expects name=value, got '{}'", d), "command line");
+        out[d.substr(0, eq)] = d.substr(eq + 1);
+    }
+    return out;
+}
+
+void run(const RenderArgs& a) {
+    const std::filesystem::path out(a.out);
+    const std::string ext = out.extension().string();
+    require(ext == ".exr" || ext == ".png" || ext == ".pfm",
+            fmt::format("--out must end in .exr, .png or .pfm, got '{}'", a.out),
+            "command line");
+    require(a.spp >= 0 && a.spp <= (1 << 20), "--spp must be in [1, 1048576]",
+            "command line");
+    const render::Scene scene = io::load_scene(a.scene, parse_defines(a.defines));
+    render::RenderOptions options;
+    if (a.seed >= 0) options.seed = std::uint64_t(a.seed);
+    options.spp = a.spp;
+    InterruptGuard interrupt;
+    options.stop = &interrupt.flag();
+    spdlog::info("{}: {} x {} pixels, {} spp, {} shapes, {} threads", a.scene,
+                 scene.camera.width, scene.camera.height, a.spp > 0 ? a.spp : scene.spp,
+                 scene.shapes.size(), thread_count());
+    const render::RenderResult r = render::render(scene, options);
+    io::write_image(out, r.image);
+    if (ext == ".exr" && !a.no_preview) {
+        std::filesystem::path png = out;
+        io::write_image(png.replace_extension(".png"), r.image);
+    }
+    spdlog::info("rendered in {:.2f} s ({:.3g} samples/s): {}", r.seconds,
+                 double(r.samples) / std::max(r.seconds, 1e-9), a.out);
+    if (r.tiles_done < r.tiles) {
+        spdlog::warn("interrupted: {} of {} tiles finished, the rest left black in {}",
+                     r.tiles_done, r.tiles, a.out);
+        throw Interrupted{};
+    }
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+    auto a = std::make_shared<RenderArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "render", "Render a Mitsuba 3 scene (Loom's subset) with the path tracer");
+    cmd->add_option("scene", a->scene, "Scene file (Mitsuba 3 XML)")->required();
+    cmd->add_option("-D", a->defines, "Set a scene default: -D name=value (repeatable)");
+    cmd->add_option("--spp", a->spp, "Samples per pixel (default: the scene's sampler)");
+    cmd->add_option("--seed", a->seed, "Sampler seed (default: the scene's)");
+    cmd->add_option("--out", a->out, "Image to write: .exr (linear), .png (sRGB) or .pfm")
+        ->capture_default_str();
+    cmd->add_flag("--no-preview", a->no_preview,
+                  "With an .exr, do not also write a .png preview beside it");
+    cmd->callback([a] { run(*a); });
+}
+
+}  // namespace loom::app
