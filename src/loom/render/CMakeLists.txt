@@ -4,6 +4,7 @@ add_library(loom_render STATIC
     curve_split.cpp   curve_split.h
     emitters.cpp      emitters.h
     hair_ball.cpp     hair_ball.h
+    hit_point.cpp     hit_point.h
                       image.h
     light.cpp         light.h
     material.cpp      material.h

@@ -7,6 +7,7 @@
 #include <loom/core/progress.h>
 #include <loom/core/timer.h>
 #include <loom/render/camera.h>
+#include <loom/render/hit_point.h>
 #include <loom/render/path_tracer.h>
 
 namespace loom::render {
@@ -16,44 +17,6 @@ namespace {
 float power_heuristic(float a, float b) {
     const float a2 = a * a, b2 = b * b;
     return a2 + b2 > 0 ? a2 / (a2 + b2) : 0;
-}
-
-/// What the integrator needs to know about a hit point.
-struct Vertex {
-    Point3f p;
-    ShadingFrame shading;
-    Vec3f ng;          ///< unit geometric normal, on the side of the incoming ray
-    float radius = 0;  ///< fibers: the curve radius at the hit
-    const Material* material = nullptr;
-};
-
-/// \brief Where a ray leaving \p v along \p w starts, and how far it may go before it
-/// counts as hitting anything (offsets, in ray units).
-struct Spawn {
-    Point3f origin;
-    float tnear;
-};
-
-Spawn spawn(const Vertex& v, const Vec3f& w) {
-    const float scale =
-        1e-5f * std::max({1.0f, std::abs(v.p.x), std::abs(v.p.y), std::abs(v.p.z)});
-    if (!v.shading.fiber) {
-        const float side = dot(w, v.ng) >= 0 ? 1.0f : -1.0f;
-        return {v.p + v.ng * (side * scale), 0};
-    }
-    // Off the fiber by a few float steps of the position, or a hundredth of the radius:
-    // Embree's round-curve hits are accurate to a small fraction of the radius only.
-    const float eps = 0.01f * v.radius + 0.1f * scale;
-    const Vec3f n = v.ng;
-    const float wn = dot(w, n);
-    if (wn >= 0) return {v.p + n * eps, 0};
-    // Through the fiber: skip the chord to its far wall (the cylinder of the local
-    // radius), s = -2 r (n . w) / |w_perp|^2, then step a little beyond.
-    const Vec3f t = v.shading.frame.x;
-    const float wt = dot(w, t);
-    const float perp2 = std::max(1e-8f, 1 - wt * wt);
-    const float chord = -2 * v.radius * wn / perp2;
-    return {v.p + w * (chord + eps), 0};
 }
 
 }  // namespace
@@ -67,12 +30,11 @@ PathTracer::PathTracer(const Scene& scene)
 
 RGB PathTracer::radiance(Point3f o, Vec3f d, Rng& rng) const {
     RGB l(0), beta(1);
-    float tnear = 0;
     float prev_pdf = 0;  // the material pdf of the last bounce, 0 after a delta one
     Point3f prev_p = o;
     const int max_depth = m_scene.max_depth < 0 ? 1 << 30 : m_scene.max_depth;
     for (int depth = 1;; ++depth) {
-        const std::optional<Hit> hit = m_accel.intersect(o, d, tnear, float(Infinity));
+        const std::optional<Hit> hit = m_accel.intersect(o, d, 0, float(Infinity));
         if (!hit) {
             RGB le = m_emitters.environment(d);
             if (!le.is_black()) {
@@ -85,66 +47,33 @@ RGB PathTracer::radiance(Point3f o, Vec3f d, Rng& rng) const {
             break;
         }
         const Shape& shape = m_scene.shapes[std::size_t(hit->shape)];
-        Vertex v;
-        v.p = o + d * hit->t;
-        v.material = &m_scene.materials[std::size_t(shape.material)];
+        const HitPoint v = make_hit_point(m_scene, m_accel, *hit, o, d);
         const Vec3f wo = -d;
-        // Local geometry of the hit.
-        if (const auto* mesh = std::get_if<TriangleMesh>(&shape.geometry)) {
-            const Vec3f n = triangle_normal(*mesh, hit->prim);
-            Vec3f ns = n;
-            if (!mesh->normals.empty()) {
-                const auto& tri = mesh->triangles[hit->prim];
-                const float b1 = hit->u, b2 = hit->v, b0 = 1 - b1 - b2;
-                auto nv = [&](int k) {
-                    const auto& q = mesh->normals[tri[std::size_t(k)]];
-                    return Vec3f(q.x, q.y, q.z);
-                };
-                ns = normalize(nv(0) * b0 + nv(1) * b1 + nv(2) * b2);
-            }
-            // Emission from the front side.
-            if (shape.is_emitter() && dot(wo, n) > 0) {
-                const float w =
-                    depth == 1 || prev_pdf == 0
-                        ? 1.0f
-                        : power_heuristic(
-                            prev_pdf, m_emitters.area_pdf(hit->shape, prev_p, v.p, n));
-                l += beta * shape.emitted * w;
-            }
-            v.shading.frame = Frame<float>::from_z(ns);
-            v.ng = dot(wo, n) >= 0 ? n : -n;
-        } else if (const auto* sphere = std::get_if<Sphere>(&shape.geometry)) {
-            const Point3f c(sphere->center.x, sphere->center.y, sphere->center.z);
-            const Vec3f n = normalize(v.p - c);
-            v.shading.frame = Frame<float>::from_z(n);
-            v.ng = dot(wo, n) >= 0 ? n : -n;
-        } else {
-            const CurvePoint cp = m_accel.curve_point(hit->shape, hit->prim, hit->u);
-            const Vec3f t = normalize(cp.tangent);
-            Vec3f n = hit->ng - t * dot(hit->ng, t);
-            if (dot(n, wo) < 0) n = -n;
-            n = normalize(n);
-            v.shading.frame = Frame<float>::from_xy(t, n);
-            v.shading.fiber = true;
-            v.ng = n;
-            v.radius = cp.radius;
+        // Emission from the front side of an emitting mesh.
+        if (shape.is_emitter() && dot(wo, v.front) > 0) {
+            const float w =
+                depth == 1 || prev_pdf == 0
+                    ? 1.0f
+                    : power_heuristic(
+                        prev_pdf, m_emitters.area_pdf(hit->shape, prev_p, v.p, v.front));
+            l += beta * shape.emitted * w;
         }
         if (depth >= max_depth) break;
 
         // Next-event estimation.
-        const Material& m = *v.material;
+        const Material& m = m_scene.materials[std::size_t(shape.material)];
         if (!is_delta(m) && !m_emitters.empty()) {
             const float us = rng.uniform_float();
             const Point2f ul{rng.uniform_float(), rng.uniform_float()};
             if (auto e = m_emitters.sample(v.p, us, ul)) {
                 const RGB f = eval(m, v.shading, wo, e->wi);
                 if (!f.is_black()) {
-                    const Spawn s = spawn(v, e->wi);
+                    const Point3f from = spawn_origin(v, e->wi);
                     const float reach =
                         std::isinf(e->distance)
                             ? float(Infinity)
-                            : distance(s.origin, v.p + e->wi * e->distance) * (1 - 1e-4f);
-                    if (!m_accel.occluded(s.origin, e->wi, s.tnear, reach)) {
+                            : distance(from, v.p + e->wi * e->distance) * (1 - 1e-4f);
+                    if (!m_accel.occluded(from, e->wi, 0, reach)) {
                         const float w =
                             e->delta
                                 ? 1.0f
@@ -164,10 +93,8 @@ RGB PathTracer::radiance(Point3f o, Vec3f d, Rng& rng) const {
         if (!std::isfinite(beta.max_component()) || beta.is_black()) break;
         prev_pdf = bs->delta ? 0 : bs->pdf;
         prev_p = v.p;
-        const Spawn s = spawn(v, bs->wi);
-        o = s.origin;
+        o = spawn_origin(v, bs->wi);
         d = bs->wi;
-        tnear = s.tnear;
         if (depth >= m_scene.rr_depth) {
             const float q = std::min(0.95f, beta.max_component());
             if (rng.uniform_float() >= q) break;

@@ -1,0 +1,69 @@
+#include <algorithm>
+#include <cmath>
+
+#include <loom/render/emitters.h>
+#include <loom/render/hit_point.h>
+
+namespace loom::render {
+
+namespace {
+
+Vec3f shading_normal(const TriangleMesh& mesh, const Hit& hit, const Vec3f& face) {
+    if (mesh.normals.empty()) return face;
+    const auto& tri = mesh.triangles[hit.prim];
+    const float b1 = hit.u, b2 = hit.v, b0 = 1 - b1 - b2;
+    auto normal = [&](int k) {
+        const auto& q = mesh.normals[tri[std::size_t(k)]];
+        return Vec3f(q.x, q.y, q.z);
+    };
+    return normalize(normal(0) * b0 + normal(1) * b1 + normal(2) * b2);
+}
+
+}  // namespace
+
+HitPoint make_hit_point(const Scene& scene, const Accel& accel, const Hit& hit,
+                        const Point3f& o, const Vec3f& d) {
+    const Shape& shape = scene.shapes[std::size_t(hit.shape)];
+    HitPoint v;
+    v.p = o + d * hit.t;
+    if (const auto* mesh = std::get_if<TriangleMesh>(&shape.geometry)) {
+        v.front = triangle_normal(*mesh, hit.prim);
+        v.shading.frame = Frame<float>::from_z(shading_normal(*mesh, hit, v.front));
+    } else if (const auto* sphere = std::get_if<Sphere>(&shape.geometry)) {
+        v.front = normalize(
+            v.p - Point3f(sphere->center.x, sphere->center.y, sphere->center.z));
+        v.shading.frame = Frame<float>::from_z(v.front);
+    } else {
+        const CurvePoint cp = accel.curve_point(hit.shape, hit.prim, hit.u);
+        const Vec3f t = normalize(cp.tangent);
+        Vec3f n = hit.ng - t * dot(hit.ng, t);
+        if (dot(n, d) > 0) n = -n;
+        v.front = normalize(n);
+        v.shading.frame = Frame<float>::from_xy(t, v.front);
+        v.shading.fiber = true;
+        v.radius = cp.radius;
+    }
+    v.ng = dot(d, v.front) <= 0 ? v.front : -v.front;
+    return v;
+}
+
+Point3f spawn_origin(const HitPoint& v, const Vec3f& w) {
+    const float scale =
+        1e-5f * std::max({1.0f, std::abs(v.p.x), std::abs(v.p.y), std::abs(v.p.z)});
+    const float wn = dot(w, v.ng);
+    if (!v.shading.fiber) return v.p + v.ng * (wn >= 0 ? scale : -scale);
+    // Off the fiber by a hundredth of the radius (Embree's round-curve hits are accurate
+    // to a small fraction of it) plus a few float steps of the position.
+    const float eps = 0.01f * v.radius + 0.1f * scale;
+    if (wn >= 0) return v.p + v.ng * eps;
+    // Into the fiber: out at the far wall of the local cylinder, s = 2 r (-n . w) /
+    // |w_perp|^2 on, then off that wall along its own outward normal (a grazing ray's
+    // chord is tiny, and an offset along w alone would leave it on the surface).
+    const Vec3f t = v.shading.frame.x;
+    const Vec3f w_perp = w - t * dot(w, t);
+    const float chord = -2 * v.radius * wn / std::max(1e-8f, length_squared(w_perp));
+    const Vec3f exit_normal = normalize(v.ng * v.radius + w_perp * chord);
+    return v.p + w * chord + exit_normal * eps;
+}
+
+}  // namespace loom::render
