@@ -52,7 +52,8 @@ loom_test_suite(yarn_tests LABEL fast
     LIBS loom_yarn)
 
 loom_test_suite(render_tests LABEL fast
-    SOURCES render/hit_point_test.cpp render/light_test.cpp render/render_test.cpp
+    SOURCES render/fabric_test.cpp render/hit_point_test.cpp render/light_test.cpp
+            render/render_test.cpp
     LIBS loom_render)
 
 loom_test_suite(io_tests LABEL fast

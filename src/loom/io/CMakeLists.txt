@@ -10,6 +10,7 @@ add_library(loom_io STATIC
     scene_build.cpp   scene_build.h
     scene_xml.cpp     scene_xml.h
     sim2d_json.cpp    sim2d_json.h
+    text_scan.cpp     text_scan.h
     wif_file.cpp      wif_file.h
 )
 target_link_libraries(loom_io PUBLIC loom_sim2d loom_fit loom_yarn loom_render loom_core

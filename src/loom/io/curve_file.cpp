@@ -1,12 +1,9 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,6 +14,7 @@
 
 #include <loom/core/error.h>
 #include <loom/io/curve_file.h>
+#include <loom/io/text_scan.h>
 
 namespace loom::io {
 
@@ -25,11 +23,11 @@ using render::CurveSet;
 
 namespace {
 
-std::string read_bytes(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error("cannot open the file", path.string());
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using detail::fail_at;
+using detail::finite_float;
+using detail::Lines;
+using detail::read_file;
+using detail::split_words;
 
 // ---------------------------------------------------------------------------------------
 // Mitsuba 3 curve text
@@ -44,18 +42,6 @@ std::string read_bytes(const std::filesystem::path& path) {
 // ignores what follows the fourth number; Loom rejects it, so that a file with another
 // layout cannot be misread.
 
-/// The words of \p line, split at spaces, tabs and carriage returns.
-std::vector<std::string_view> split_words(std::string_view line) {
-    std::vector<std::string_view> words;
-    std::size_t begin = line.find_first_not_of(" \t\r");
-    while (begin != std::string_view::npos) {
-        const std::size_t end = line.find_first_of(" \t\r", begin);
-        words.push_back(line.substr(begin, end - begin));
-        begin = line.find_first_not_of(" \t\r", end);
-    }
-    return words;
-}
-
 /// Strands of control points as they are read, line by line.
 class CurveTextReader {
 public:
@@ -67,7 +53,8 @@ public:
     /// Takes line \p line_number of the file.
     void line(std::string_view text, int line_number) {
         m_line = line_number;
-        const std::vector<std::string_view> words = split_words(text);
+        // Split at spaces, tabs and carriage returns, as Mitsuba skips " \t\r".
+        const std::vector<std::string_view> words = split_words(text, " \t\r");
         if (words.empty()) return end_strand();
         if (words.size() != 4)
             fail(fmt::format("expected a control point 'x y z radius', found {} values",
@@ -88,19 +75,12 @@ public:
 
 private:
     [[noreturn]] void fail(const std::string& what) const {
-        throw Error(what, fmt::format("{}:{}", m_file, m_line));
+        fail_at(m_file, m_line, what);
     }
 
     /// \p word as a finite float.
     float number(std::string_view word) const {
-        if (word.size() > 1 && word[0] == '+') word.remove_prefix(1);
-        double v = 0;
-        const char* end = word.data() + word.size();
-        auto [ptr, ec] = std::from_chars(word.data(), end, v);
-        if (ec != std::errc() || ptr != end)
-            fail(fmt::format("expected a number, found '{}'", word));
-        if (!std::isfinite(float(v))) fail(fmt::format("{} is not a finite float", word));
-        return float(v);
+        return finite_float(word, m_file, m_line);
     }
 
     void begin_strand() {
@@ -114,13 +94,12 @@ private:
         m_in_strand = false;
         const std::size_t n = m_curves.points.size() - m_curves.strand_begin.back();
         if (n < m_min_points)
-            throw Error(
-                fmt::format("the curve starting here has {} control points; a {} "
-                            "curve needs at least {}",
-                            n,
-                            m_curves.basis == CurveBasis::Bspline ? "B-spline" : "linear",
-                            m_min_points),
-                fmt::format("{}:{}", m_file, m_strand_line));
+            fail_at(m_file, m_strand_line,
+                    fmt::format(
+                        "the curve starting here has {} control points; a {} "
+                        "curve needs at least {}",
+                        n, m_curves.basis == CurveBasis::Bspline ? "B-spline" : "linear",
+                        m_min_points));
     }
 
     std::string m_file;
@@ -232,21 +211,18 @@ float uniform_radius(const HairHeader& h, std::optional<float> default_radius,
 }  // namespace
 
 CurveSet read_curve_file(const std::filesystem::path& path, CurveBasis basis) {
-    const std::string text = read_bytes(path);
+    const std::string text = read_file(path);
     CurveTextReader reader(path.string(), basis);
-    std::size_t begin = 0;
-    for (int number = 1; begin < text.size(); ++number) {
-        const std::size_t end = std::min(text.find('\n', begin), text.size());
-        reader.line(std::string_view(text).substr(begin, end - begin), number);
-        begin = end + 1;
-    }
+    Lines lines(text);
+    while (const std::optional<std::string_view> line = lines.next())
+        reader.line(*line, lines.number());
     return reader.finish();
 }
 
 CurveSet read_hair_file(const std::filesystem::path& path,
                         std::optional<float> default_radius) {
     const std::string file = path.string();
-    const std::string bytes = read_bytes(path);
+    const std::string bytes = read_file(path);
     const HairHeader h = hair_header(bytes, file);
     // The size check comes before anything is allocated from the header's counts.
     if (const std::uint64_t size = hair_file_size(h); size != bytes.size())

@@ -1,14 +1,10 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <initializer_list>
-#include <iterator>
 #include <limits>
 #include <optional>
 #include <span>
@@ -21,6 +17,7 @@
 
 #include <loom/core/error.h>
 #include <loom/io/mesh_file.h>
+#include <loom/io/text_scan.h>
 
 namespace loom::io {
 
@@ -28,74 +25,13 @@ using render::TriangleMesh;
 
 namespace {
 
-// ---------------------------------------------------------------------------------------
-// Text scanning shared by OBJ and PLY
-
-std::string read_bytes(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error("cannot open the file", path.string());
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-[[noreturn]] void fail_at(const std::string& file, int line, const std::string& what) {
-    throw Error(what, fmt::format("{}:{}", file, line));
-}
-
-/// The lines of a text one by one, without their "\n" or "\r\n", counted from 1.
-class Lines {
-public:
-    explicit Lines(std::string_view text) : m_text(text) {}
-
-    std::optional<std::string_view> next() {
-        if (m_pos >= m_text.size()) return std::nullopt;
-        const std::size_t end = std::min(m_text.find('\n', m_pos), m_text.size());
-        std::string_view line = m_text.substr(m_pos, end - m_pos);
-        m_pos = end + 1;
-        ++m_number;
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        return line;
-    }
-    /// The number of the line next() returned last.
-    int number() const { return m_number; }
-    /// What follows the line next() returned last.
-    std::string_view rest() const {
-        return m_text.substr(std::min(m_pos, m_text.size()));
-    }
-
-private:
-    std::string_view m_text;
-    std::size_t m_pos = 0;
-    int m_number = 0;
-};
-
-/// The words of \p line, split at spaces and tabs.
-std::vector<std::string_view> split_words(std::string_view line) {
-    std::vector<std::string_view> words;
-    std::size_t begin = line.find_first_not_of(" \t");
-    while (begin != std::string_view::npos) {
-        const std::size_t end = line.find_first_of(" \t", begin);
-        words.push_back(line.substr(begin, end - begin));
-        begin = line.find_first_not_of(" \t", end);
-    }
-    return words;
-}
-
-/// \p word as a number (from_chars syntax plus an optional leading '+'); nullopt when it
-/// is not one, or is out of a double's range.
-template <typename T>
-std::optional<T> to_number(std::string_view word) {
-    if (word.size() > 1 && word[0] == '+') word.remove_prefix(1);
-    T value{};
-    const char* end = word.data() + word.size();
-    auto [ptr, ec] = std::from_chars(word.data(), end, value);
-    if (ec != std::errc() || ptr != end) return std::nullopt;
-    return value;
-}
-
-std::string lower(std::string s) {
-    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
+using detail::fail_at;
+using detail::finite_float;
+using detail::Lines;
+using detail::lower;
+using detail::read_file;
+using detail::split_words;
+using detail::to_number;
 
 // ---------------------------------------------------------------------------------------
 // OBJ
@@ -159,11 +95,7 @@ private:
 
     /// \p word as a finite float.
     float number(std::string_view word) const {
-        const std::optional<double> v = to_number<double>(word);
-        if (!v) fail(fmt::format("expected a number, found '{}'", word));
-        const float f = float(*v);
-        if (!std::isfinite(f)) fail(fmt::format("{} is not a finite float", word));
-        return f;
+        return finite_float(word, m_file, m_line);
     }
 
     void vertex(Words args) {
@@ -703,8 +635,8 @@ TriangleMesh read_ply(const std::string& file, std::string_view text) {
 
 TriangleMesh read_mesh_file(const std::filesystem::path& path) {
     const std::string ext = lower(path.extension().string());
-    if (ext == ".obj") return ObjReader(path.string()).read(read_bytes(path));
-    if (ext == ".ply") return read_ply(path.string(), read_bytes(path));
+    if (ext == ".obj") return ObjReader(path.string()).read(read_file(path));
+    if (ext == ".ply") return read_ply(path.string(), read_file(path));
     throw Error(fmt::format("unknown mesh extension '{}': expected .obj or .ply", ext),
                 path.string());
 }

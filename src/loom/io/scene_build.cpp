@@ -4,7 +4,6 @@
 
 #include <Eigen/Dense>
 #include <array>
-#include <cctype>
 #include <charconv>
 #include <climits>
 #include <cmath>
@@ -31,6 +30,7 @@
 #include <loom/io/json_read.h>
 #include <loom/io/mesh_file.h>
 #include <loom/io/scene_build.h>
+#include <loom/io/text_scan.h>
 #include <loom/math/frame.h>
 
 namespace loom::io {
@@ -41,6 +41,7 @@ using ObjectPtr = std::shared_ptr<const SceneObject>;
 using render::CurveSet;
 using render::TriangleMesh;
 using Geometry = decltype(render::Shape::geometry);
+using detail::lower;
 
 /// Segments around and along the tessellated `cylinder`.
 constexpr int k_cylinder_sides = 256;
@@ -72,12 +73,6 @@ std::string where_of(const SceneObject& obj, std::string_view name) {
 /// True if \p obj has the property \p name (marking it used: the caller reads it next).
 bool has(const SceneObject& obj, std::string_view name) {
     return obj.find(name) != nullptr;
-}
-
-/// \p s in lower case (ASCII).
-std::string lower(std::string s) {
-    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s;
 }
 
 /// \brief The string property \p name in lower case, which must be one of \p allowed

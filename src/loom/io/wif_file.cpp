@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <loom/core/error.h>
+#include <loom/io/text_scan.h>
 #include <loom/io/wif_file.h>
 
 namespace loom::io {
@@ -73,7 +74,7 @@ public:
     }
 
     [[noreturn]] void fail(int line, const std::string& what) const {
-        throw Error(what, fmt::format("{}:{}", m_file, line));
+        detail::fail_at(m_file, line, what);
     }
     void warn(int line, const std::string& what) {
         m_warnings.push_back(line > 0 ? fmt::format("{}:{}: {}", m_file, line, what)

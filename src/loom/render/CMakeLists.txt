@@ -2,6 +2,8 @@ add_library(loom_render STATIC
     accel.cpp         accel.h
     camera.cpp        camera.h
     curve_split.cpp   curve_split.h
+    embree_geometry.cpp embree_geometry.h
+    fabric.cpp        fabric.h
     emitters.cpp      emitters.h
     hair_ball.cpp     hair_ball.h
     hit_point.cpp     hit_point.h

@@ -35,15 +35,23 @@ HitPoint make_hit_point(const Scene& scene, const Accel& accel, const Hit& hit,
         v.shading.frame = Frame<float>::from_z(v.front);
     } else {
         const CurvePoint cp = accel.curve_point(hit.shape, hit.prim, hit.u);
-        const Vec3f t = normalize(cp.tangent);
-        Vec3f n = hit.ng - t * dot(hit.ng, t);
-        if (dot(n, d) > 0) n = -n;
-        v.front = normalize(n);
-        v.shading.frame = Frame<float>::from_xy(t, v.front);
-        v.shading.fiber = true;
-        v.radius = cp.radius;
+        return fiber_hit_point(v.p, hit.ng, cp.tangent, cp.radius, d);
     }
     v.ng = dot(d, v.front) <= 0 ? v.front : -v.front;
+    return v;
+}
+
+HitPoint fiber_hit_point(const Point3f& p, const Vec3f& ng, const Vec3f& tangent,
+                         float radius, const Vec3f& d) {
+    HitPoint v;
+    v.p = p;
+    const Vec3f t = normalize(tangent);
+    Vec3f n = ng - t * dot(ng, t);
+    if (dot(n, d) > 0) n = -n;
+    v.front = v.ng = normalize(n);
+    v.shading.frame = Frame<float>::from_xy(t, v.front);
+    v.shading.fiber = true;
+    v.radius = radius;
     return v;
 }
 

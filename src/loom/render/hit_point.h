@@ -22,6 +22,11 @@ struct HitPoint {
 HitPoint make_hit_point(const Scene& scene, const Accel& accel, const Hit& hit,
                         const Point3f& o, const Vec3f& d);
 
+/// \brief The hit point of direction \p d on a fiber at \p p: frame x the unit tangent,
+/// y the hit normal \p ng made orthogonal to it and turned towards -d.
+HitPoint fiber_hit_point(const Point3f& p, const Vec3f& ng, const Vec3f& tangent,
+                         float radius, const Vec3f& d);
+
 /// \brief Where a ray leaving \p v along \p w starts so that it does not hit v's own
 /// surface again: off a surface by 1e-5 of the position's magnitude on w's side; off a
 /// fiber by 0.01 radius, or, for a ray into the fiber (TT, a shadow ray to the far side),

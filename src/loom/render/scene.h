@@ -5,6 +5,7 @@
 #include <variant>
 #include <vector>
 
+#include <loom/render/fabric.h>
 #include <loom/render/image.h>
 #include <loom/render/light.h>
 #include <loom/render/material.h>
@@ -24,6 +25,9 @@ struct Shape {
     std::variant<TriangleMesh, CurveSet, Sphere> geometry;
     int material = 0;
     RGB emitted{0};  ///< uniform radiance leaving the front side (area emitters only)
+    /// A triangle mesh with UVs carrying a woven fabric (index into Scene::fabrics),
+    /// rendered at two scales; -1 for an ordinary shape.
+    int fabric = -1;
     bool is_emitter() const { return !emitted.is_black(); }
 };
 
@@ -56,6 +60,7 @@ struct Scene {
     std::vector<Shape> shapes;
     std::vector<Material> materials;
     std::vector<Light> lights;  ///< point, directional and environment lights
+    std::vector<FabricDesc> fabrics;
 };
 
 }  // namespace loom::render
