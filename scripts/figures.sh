@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the documentation figures from fresh `loom` runs.
 #
-#   scripts/figures.sh sim2d|fit|sim3d [--quick]
+#   scripts/figures.sh sim2d|fit|sim3d|fabric [--quick]
 #
 # sim2d: runs `loom sim2d` for the single circle and for random fiber packings (data in
 # out/figures/), then plots docs/figures/sim2d_fig{3,4,5}.png (Figs. 3-5 of the Xia et al.
@@ -14,7 +14,7 @@
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage="usage: scripts/figures.sh sim2d|fit|sim3d [--quick]"
+usage="usage: scripts/figures.sh sim2d|fit|sim3d|fabric [--quick]"
 
 build_dir="$(realpath -m "${BUILD_DIR:-$root/build}")"
 loom="$build_dir/loom"
@@ -117,9 +117,71 @@ sim3d() {
         --plot docs/figures/sim3d_fit.png
 }
 
+# Two-scale fabric (issue 8): the Fig. 11 comparison, cloth on a cylinder for plain, twill
+# and satin, the Fig. 12 sweep (longitudinal roughness x yarn amplitude) and a two-coloured
+# plain weave like Fig. 13. --quick renders at a quarter of the samples.
+fabric() {
+    local spp=256 fig11_spp=4096
+    [[ "${1:-}" == "--quick" ]] && { spp=64; fig11_spp=512; }
+    [[ -x "$loom" ]] || { echo "figures: error: $loom not found (build Loom first)" >&2; exit 2; }
+    local out=out/figures/fabric plot=("$python" scripts/plot/renders.py)
+    mkdir -p "$out" docs/figures
+    render() { "$loom" render "$@" --no-preview -q; }
+
+    echo "figures: Fig. 11, two-scale against brute force"
+    render scenes/yarn_plane/two_scale.xml -D spp=$fig11_spp --seed 1 --out "$out/fig11_two_scale.pfm"
+    render scenes/yarn_plane/brute_force.xml -D spp=$fig11_spp --seed 2 --out "$out/fig11_brute_force.pfm"
+    "${plot[@]}" compare docs/figures/fabric_fig11.png "$out/fig11_two_scale.pfm" \
+        "$out/fig11_brute_force.pfm" --report docs/figures/fabric_fig11.txt
+
+    # Patches: the repeat of each pattern, flattened yarns; the cylinder is 2 pi 30 mm
+    # around and 80 mm tall, so one patch of a x b mm spans a / 188.5 in u, b / 80 in v.
+    local cylinders=()
+    for pattern in plain twill:2/1 satin:5; do
+        local name=${pattern%%:*}
+        "$loom" weave --pattern "$pattern" --flatness 0.6 --out "$out/$name.json" -q
+        local a b
+        read -r a b < <("$python" -c "import json,sys; l=json.load(open(sys.argv[1]))['lattice']; print(l['a'][0]/(2*3.141592653589793*30), l['b'][1]/80)" "$out/$name.json")
+        echo "figures: cloth on a cylinder, $pattern"
+        render scenes/fabric_cylinder.xml -D spp=$spp -D patch="$PWD/$out/$name.json" \
+            -D patch_u="$a" -D patch_v="$b" -D warp_sigma=0.05,0.3,0.6 -D weft_sigma=0.05,0.3,0.6 \
+            --out "$out/cylinder_$name.pfm"
+        cylinders+=("$out/cylinder_$name.pfm")
+    done
+    "${plot[@]}" sheet docs/figures/fabric_cylinders.png "${cylinders[@]}" --cols 3 \
+        --col-label "plain" --col-label "2/1 twill" --col-label "5-shaft satin" \
+        --title "Two-scale cloth on a cylinder (thread BCSDF fitted to sim3d)"
+
+    echo "figures: Fig. 12, longitudinal roughness x yarn amplitude (satin)"
+    local sweep=() patch="$PWD/$out/satin.json"
+    read -r a b < <("$python" -c "import json,sys; l=json.load(open(sys.argv[1]))['lattice']; print(l['a'][0]/(2*3.141592653589793*30), l['b'][1]/80)" "$patch")
+    for height in 0.5 1 2; do
+        for alpha in 0.5 1 2; do
+            render scenes/fabric_cylinder.xml -D spp=$((spp / 2)) -D res=256 -D patch="$patch" \
+                -D patch_u="$a" -D patch_v="$b" -D alpha_scale=$alpha -D height_scale=$height \
+                -D warp_sigma=0.05,0.3,0.6 -D weft_sigma=0.05,0.3,0.6 \
+                --out "$out/fig12_h${height}_a${alpha}.pfm"
+            sweep+=("$out/fig12_h${height}_a${alpha}.pfm")
+        done
+    done
+    "${plot[@]}" sheet docs/figures/fabric_fig12.png "${sweep[@]}" --cols 3 \
+        --col-label "α × 0.5" --col-label "α × 1" --col-label "α × 2" \
+        --row-label "amplitude × 0.5" --row-label "amplitude × 1" --row-label "amplitude × 2" \
+        --title "Fig. 12: longitudinal roughness (columns) × yarn amplitude (rows)"
+
+    echo "figures: Fig. 13, a two-coloured plain weave"
+    local plain="$PWD/$out/plain.json"
+    read -r a b < <("$python" -c "import json,sys; l=json.load(open(sys.argv[1]))['lattice']; print(l['a'][0]/(2*3.141592653589793*30), l['b'][1]/80)" "$plain")
+    render scenes/fabric_cylinder.xml -D spp=$spp -D patch="$plain" -D patch_u="$a" \
+        -D patch_v="$b" -D warp_sigma=0.05,0.9,0.4 -D weft_sigma=0.9,0.5,0.05 \
+        --out "$out/fig13_plain.pfm"
+    "${plot[@]}" sheet docs/figures/fabric_fig13.png "$out/fig13_plain.pfm" --cols 1 \
+        --title "Two-coloured plain weave (pink warp, blue weft)"
+}
+
 cd "$root"
 case "${1:-}" in
-    sim2d | fit | sim3d)
+    sim2d | fit | sim3d | fabric)
         kind="$1"
         shift
         if (($# > 1)) || [[ $# -eq 1 && "$1" != "--quick" ]]; then

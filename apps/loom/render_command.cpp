@@ -7,11 +7,13 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
 #include <loom/core/parallel.h>
 #include <loom/io/image_file.h>
 #include <loom/io/scene_build.h>
+#include <loom/io/scene_xml.h>
 #include <loom/render/path_tracer.h>
 
 #include "commands.h"
@@ -21,7 +23,7 @@ namespace loom::app {
 namespace {
 
 struct RenderArgs {
-    std::string scene, out = "render.exr";
+    std::string scene, out = "render.exr", print_scene;
     std::vector<std::string> defines;
     int spp = 0;
     std::int64_t seed = -1;
@@ -47,7 +49,19 @@ void run(const RenderArgs& a) {
             "command line");
     require(a.spp >= 0 && a.spp <= (1 << 20), "--spp must be in [1, 1048576]",
             "command line");
-    const render::Scene scene = io::load_scene(a.scene, parse_defines(a.defines));
+    // The filenames in the tree are resolved against the scene's path: from an absolute
+    // one, a printed scene reads the same files wherever it is written.
+    const std::filesystem::path scene_path = a.print_scene.empty()
+                                                 ? std::filesystem::path(a.scene)
+                                                 : std::filesystem::absolute(a.scene);
+    const std::shared_ptr<const io::SceneObject> root =
+        io::parse_scene_file(scene_path, parse_defines(a.defines));
+    if (!a.print_scene.empty()) {
+        write_file_atomic(a.print_scene, io::write_scene_xml(*root));
+        spdlog::info("{}: the scene as read written to {}", a.scene, a.print_scene);
+        return;
+    }
+    const render::Scene scene = io::build_scene(*root);
     render::RenderOptions options;
     if (a.seed >= 0) options.seed = std::uint64_t(a.seed);
     options.spp = a.spp;
@@ -83,6 +97,9 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--seed", a->seed, "Sampler seed (default: the scene's)");
     cmd->add_option("--out", a->out, "Image to write: .exr (linear), .png (sRGB) or .pfm")
         ->capture_default_str();
+    cmd->add_option("--print-scene", a->print_scene,
+                    "Write the scene as read (defines applied, includes inlined) to this "
+                    "Mitsuba 3 XML file and exit without rendering");
     cmd->add_flag("--no-preview", a->no_preview,
                   "With an .exr, do not also write a .png preview beside it");
     cmd->callback([a] { run(*a); });

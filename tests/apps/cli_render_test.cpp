@@ -75,6 +75,39 @@ TEST_F(RenderCli, RendersAnExrWithAPngPreviewAndHonoursDefines) {
     EXPECT_EQ(loom::io::read_image(again).pixels, img.pixels);
 }
 
+TEST_F(RenderCli, PrintSceneWritesTheResolvedSceneThatRendersTheSame) {
+    // The sphere and a triangle from an OBJ, the scene named by a relative path: the
+    // printed scene, written elsewhere, must still find the mesh.
+    std::string text = k_sphere_scene;
+    text.insert(text.find("</scene>"),
+                "    <shape type=\"obj\"><string name=\"filename\" value=\"tri.obj\"/>"
+                "</shape>\n");
+    write("tri.obj", "v 0.5 0.5 1.5\nv 1.5 0.5 1.5\nv 0.5 1.5 1.5\nf 1 2 3\n");
+    const std::string scene = std::filesystem::relative(write("s.xml", text)).string();
+    std::filesystem::create_directories(dir / "printed");
+    const std::string printed = (dir / "printed" / "s.xml").string();
+    const std::filesystem::path none = dir / "none.exr";
+    CliRun r = run("render " + scene + " -D albedo=0.25 -q --print-scene " + printed
+                   + " --out " + none.string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(none));  // nothing rendered
+    std::ifstream in(printed);
+    const std::string xml(std::istreambuf_iterator<char>(in), {});
+    EXPECT_EQ(xml.find('$'), std::string::npos) << xml;
+    EXPECT_EQ(xml.find("<default"), std::string::npos) << xml;
+    EXPECT_NE(xml.find("value=\"0.25, 0.25, 0.25\""), std::string::npos) << xml;
+
+    const std::string original = (dir / "original.exr").string();
+    const std::string again = (dir / "again.exr").string();
+    ASSERT_EQ(
+        run("render " + scene + " -D albedo=0.25 --spp 16 --seed 5 -q --out " + original)
+            .exit_code,
+        0);
+    r = run("render " + printed + " --spp 16 --seed 5 -q --out " + again);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(loom::io::read_image(again).pixels, loom::io::read_image(original).pixels);
+}
+
 TEST_F(RenderCli, BadScenesGiveOneLineNamingTheirPlace) {
     std::string text = k_sphere_scene;
     text.replace(text.find("type=\"sphere\""), 13, "type=\"torus\"");

@@ -1,8 +1,9 @@
 // build_scene / load_scene on Mitsuba 3 scenes written here with their data files: a
 // scene with every supported plugin builds with the values and transformed geometry
 // computed by hand; Mitsuba's defaults; the field-of-view rules; the Loom `patch` shape
-// from a loom.patch/1 written by the real writer (tiling, warp/weft bsdfs); and errors
-// that name the right file:line.
+// from a loom.patch/1 written by the real writer (tiling, warp/weft bsdfs); Loom's
+// two-scale `fabric` bsdf on meshes with UVs, down to a tiny render; and errors that name
+// the right file:line.
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -24,6 +26,8 @@
 #include <loom/io/image_file.h>
 #include <loom/io/patch_files.h>
 #include <loom/io/scene_build.h>
+#include <loom/render/fabric.h>
+#include <loom/render/path_tracer.h>
 #include <loom/yarn/patch.h>
 #include <loom/yarn/patch_plies.h>
 #include <loom/yarn/weave_draft.h>
@@ -208,7 +212,7 @@ const std::string k_full_scene = R"(
 <shape type="bsplinecurve">
     <string name="filename" value="curve.txt"/>
     <bsdf type="thread"><string name="filename" value="cotton.json"/>
-        <rgb name="sigma_a" value="0.5, 0.6, 0.7"/></bsdf>
+        <rgb name="sigma_a" value="0.5, 0.6, 0.7"/><float name="alpha_scale" value="2"/></bsdf>
 </shape>
 <emitter type="constant"><rgb name="radiance" value="0.5"/></emitter>
 <emitter type="envmap">
@@ -365,9 +369,11 @@ TEST(SceneBuild, FullSceneCurvesAndFiberMaterials) {
     EXPECT_FLOAT_EQ(hair.radii[5], 0.05f);
     EXPECT_EQ(s.shapes[7].material, s.shapes[5].material);  // <ref> shares it
 
-    // thread with sigma_a replaced.
+    // thread with sigma_a replaced and its longitudinal roughness doubled.
     const auto& thread = fiber_model<fiber::ThreadBcsdf<Float, 3>>(s, 8).params();
     expect_rgb(thread.sigma_a, 0.5f, 0.6f, 0.7f);
+    for (int p = 0; p < 3; ++p)
+        EXPECT_FLOAT_EQ(thread.beta_m[p], 0.6f);  // 0.3 x alpha_scale
     EXPECT_FLOAT_EQ(thread.eta, 1.55f);
 }
 
@@ -622,6 +628,257 @@ TEST(SceneBuild, ErrorsForWhatLoomCannotRender) {
                  4, "give the absorption one way", dir);
     expect_error(sensor + "<integrator type=\"volpath\"/>", 3,
                  "unsupported integrator type 'volpath'", dir);
+}
+
+/// The plain-weave patch of write_patch as the renderer makes a fabric of it.
+render::FabricDesc plain_fabric(float height_scale) {
+    const yarn::Patch patch = yarn::initial_patch(yarn::builtin_draft("plain"), {});
+    return render::fabric_from_patch(patch, yarn::ply_patch(patch, {}), height_scale);
+}
+
+/// Expects \p actual to hold the strands of \p expected.
+void expect_same_curves(const CurveSet& actual, const CurveSet& expected) {
+    EXPECT_EQ(actual.basis, render::CurveBasis::Bspline);
+    ASSERT_EQ(actual.strand_begin, expected.strand_begin);
+    ASSERT_EQ(actual.points.size(), expected.points.size());
+    for (std::size_t i = 0; i < actual.points.size(); ++i) {
+        expect_near(vec(actual.points[i]), vec(expected.points[i]), 1e-6);
+        EXPECT_FLOAT_EQ(actual.radii[i], expected.radii[i]);
+    }
+}
+
+/// The lowest and the highest control point z of \p set.
+std::pair<float, float> z_range(const CurveSet& set) {
+    const auto [lo, hi] = std::minmax_element(
+        set.points.begin(), set.points.end(),
+        [](const Point3<float>& a, const Point3<float>& b) { return a.z < b.z; });
+    return {lo->z, hi->z};
+}
+
+/// The fiber model of material \p index of \p s, null if it is another one.
+template <typename Model>
+const Model* fiber_model_at(const render::Scene& s, int index) {
+    return std::get_if<Model>(
+        &std::get<render::FiberMaterial>(s.materials.at(std::size_t(index))).model);
+}
+
+using Chiang = fiber::ChiangBcsdf<Float, 3>;
+using Thread = fiber::ThreadBcsdf<Float, 3>;
+
+/// A rectangle with thread warp and hair weft, and a cylinder with one hair bsdf for
+/// both and the yarns' height doubled.
+const std::string k_fabric_shapes = R"(
+<shape type="rectangle">
+    <bsdf type="fabric">
+        <string name="filename" value="plain.json"/>
+        <float name="patch_u" value="0.05"/><float name="patch_v" value="0.1"/>
+        <bsdf type="thread" name="warp"><string name="filename" value="cotton.json"/></bsdf>
+        <bsdf type="hair" name="weft"/>
+    </bsdf>
+</shape>
+<shape type="cylinder">
+    <float name="radius" value="0.5"/>
+    <bsdf type="fabric">
+        <string name="filename" value="plain.json"/>
+        <float name="patch_u" value="0.25"/><float name="patch_v" value="0.5"/>
+        <float name="height_scale" value="2"/>
+        <bsdf type="hair"><float name="longitudinal_roughness" value="0.2"/></bsdf>
+    </bsdf>
+</shape>)";
+
+TEST(SceneBuild, FabricOnARectangleAndACylinder) {
+    TempDir dir("scene_build_fabric");
+    write_full_scene_files(dir);
+    write_patch(dir);
+    const render::Scene s = build(k_sensor + k_fabric_shapes, dir);
+    ASSERT_EQ(s.shapes.size(), 2u);
+    ASSERT_EQ(s.fabrics.size(), 2u);
+    const nlohmann::json doc =
+        nlohmann::json::parse(std::ifstream(dir.path() / "plain.json"));
+    for (std::size_t i = 0; i < 2; ++i) {
+        EXPECT_EQ(s.shapes[i].fabric, int(i));
+        const auto& mesh = std::get<TriangleMesh>(s.shapes[i].geometry);
+        EXPECT_EQ(mesh.uvs.size(), mesh.positions.size());
+        const render::FabricDesc& f = s.fabrics[i];
+        EXPECT_FLOAT_EQ(f.ax, float(doc["lattice"]["a"][0].get<double>()));
+        EXPECT_FLOAT_EQ(f.by, float(doc["lattice"]["b"][1].get<double>()));
+        EXPECT_EQ(f.warp.strand_count(), 4u);  // 2 yarns x 2 plies
+        EXPECT_EQ(f.weft.strand_count(), 4u);
+        EXPECT_EQ(s.shapes[i].material, f.warp_material);
+    }
+    const render::FabricDesc &rect = s.fabrics[0], &tube = s.fabrics[1];
+    EXPECT_FLOAT_EQ(rect.patch_u, 0.05f);
+    EXPECT_FLOAT_EQ(rect.patch_v, 0.1f);
+    EXPECT_FLOAT_EQ(tube.patch_u, 0.25f);
+    EXPECT_FLOAT_EQ(tube.patch_v, 0.5f);
+
+    // The yarns are the renderer's own fabric of the patch, z scaled by height_scale.
+    expect_same_curves(rect.warp, plain_fabric(1).warp);
+    expect_same_curves(rect.weft, plain_fabric(1).weft);
+    expect_same_curves(tube.warp, plain_fabric(2).warp);
+    expect_same_curves(tube.weft, plain_fabric(2).weft);
+    for (const auto& [flat, tall] :
+         {std::pair(&rect.warp, &tube.warp), std::pair(&rect.weft, &tube.weft)}) {
+        const auto [lo, hi] = z_range(*flat);
+        EXPECT_GT(hi - lo, 0);
+        EXPECT_FLOAT_EQ(z_range(*tall).first, 2 * lo);
+        EXPECT_FLOAT_EQ(z_range(*tall).second, 2 * hi);
+    }
+
+    // Warp and weft materials: the given fiber models.
+    EXPECT_NE(fiber_model_at<Thread>(s, rect.warp_material), nullptr);
+    EXPECT_NE(fiber_model_at<Chiang>(s, rect.weft_material), nullptr);
+    EXPECT_EQ(tube.warp_material, tube.weft_material);  // the unnamed bsdf for both
+    const Chiang* hair = fiber_model_at<Chiang>(s, tube.warp_material);
+    ASSERT_NE(hair, nullptr);
+    EXPECT_FLOAT_EQ(hair->params().beta_m, 0.2f);
+}
+
+TEST(SceneBuild, FabricByReferenceIsSharedBetweenShapes) {
+    TempDir dir("scene_build_fabric_ref");
+    write_full_scene_files(dir);
+    write_patch(dir);
+    const render::Scene s = build(k_sensor + R"(
+<bsdf type="thread" id="cotton"><string name="filename" value="cotton.json"/></bsdf>
+<bsdf type="fabric" id="cloth">
+    <string name="filename" value="plain.json"/>
+    <float name="patch_u" value="0.05"/><float name="patch_v" value="0.1"/>
+    <ref name="warp" id="cotton"/>
+    <bsdf type="hair" name="weft"/>
+</bsdf>
+<shape type="rectangle"><ref id="cloth"/></shape>
+<shape type="rectangle">
+    <transform name="to_world"><translate z="1"/></transform>
+    <ref id="cloth"/>
+</shape>
+<shape type="linearcurve">
+    <string name="filename" value="curve.txt"/><ref id="cotton"/>
+</shape>)",
+                                  dir);
+    ASSERT_EQ(s.fabrics.size(), 1u);
+    ASSERT_EQ(s.shapes.size(), 3u);
+    EXPECT_EQ(s.shapes[0].fabric, 0);
+    EXPECT_EQ(s.shapes[1].fabric, 0);
+    EXPECT_EQ(s.shapes[2].fabric, -1);
+    // <ref name="warp"> copies the thread (the copy carries the name).
+    EXPECT_NE(fiber_model_at<Thread>(s, s.fabrics[0].warp_material), nullptr);
+    EXPECT_NE(fiber_model_at<Thread>(s, s.shapes[2].material), nullptr);
+    EXPECT_NE(fiber_model_at<Chiang>(s, s.fabrics[0].weft_material), nullptr);
+}
+
+/// A `fabric` bsdf on plain.json with the properties \p props and the yarn bsdfs
+/// \p yarns.
+std::string fabric_bsdf(const std::string& props, const std::string& yarns) {
+    return R"(<bsdf type="fabric"><string name="filename" value="plain.json"/>)" + props
+           + yarns + "</bsdf>";
+}
+
+const std::string k_patch_size =
+    R"(<float name="patch_u" value="0.05"/><float name="patch_v" value="0.1"/>)";
+
+TEST(SceneBuild, FabricErrorsNameTheLine) {
+    TempDir dir("scene_build_fabric_errors");
+    write_full_scene_files(dir);
+    write_patch(dir);
+    dir.write("flat.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    nlohmann::json skew = nlohmann::json::parse(std::ifstream(dir.path() / "plain.json"));
+    skew["lattice"]["a"][1] = 0.5;
+    dir.write("skew.json", skew.dump());
+    const std::string sensor = k_sensor + "\n";  // line 2; the rest from line 3
+    const std::string fabric = fabric_bsdf(k_patch_size, k_thread_bsdf);
+    const std::string hair_weft = R"(<bsdf type="hair" name="weft"/>)";
+
+    // Shapes that cannot carry a fabric, and an emitting one.
+    expect_error(sensor + "<shape type=\"sphere\">\n" + fabric + "</shape>", 3,
+                 "shape 'sphere' is not a triangle mesh", dir);
+    expect_error(sensor + "<shape type=\"obj\"><string name=\"filename\" "
+                          "value=\"flat.obj\"/>\n"
+                     + fabric + "</shape>",
+                 3, "shape 'obj' has no UVs", dir);
+    expect_error(sensor + "<shape type=\"linearcurve\"><string name=\"filename\" "
+                          "value=\"curve.txt\"/>\n"
+                     + fabric + "</shape>",
+                 3, "shape 'linearcurve' is not a triangle mesh", dir);
+    expect_error(sensor + "<shape type=\"patch\"><string name=\"filename\" "
+                          "value=\"plain.json\"/>\n"
+                     + fabric + "</shape>",
+                 3, "shape 'patch' is not a triangle mesh", dir);
+    expect_error(sensor + "<shape type=\"rectangle\">" + fabric
+                     + "\n<emitter type=\"area\"/></shape>",
+                 4, "with bsdf 'fabric' is not supported", dir);
+    expect_error(sensor + "<shape type=\"rectangle\"><bsdf type=\"twosided\">\n" + fabric
+                     + "</bsdf></shape>",
+                 4, "cannot be nested in another bsdf", dir);
+
+    // The fabric's own parameters.
+    const std::string rect = sensor + "<shape type=\"rectangle\">\n";  // bsdf on line 4
+    auto with = [&](const std::string& props, const std::string& yarns = k_thread_bsdf) {
+        return rect + fabric_bsdf(props, yarns) + "</shape>";
+    };
+    expect_error(with(R"(<float name="patch_v" value="0.1"/>)"), 4,
+                 "missing property 'patch_u' of bsdf 'fabric'", dir);
+    expect_error(with(R"(<float name="patch_u" value="0.05"/>)"), 4,
+                 "missing property 'patch_v' of bsdf 'fabric'", dir);
+    expect_error(with(R"(<float name="patch_u" value="0.05"/>
+        <float name="patch_v" value="0"/>)"),
+                 5, "patch_v = 0 of bsdf 'fabric' must be finite and > 0", dir);
+    // NaN stops the parser already, at the property's line.
+    expect_error(with(R"(<float name="patch_u" value="nan"/>
+        <float name="patch_v" value="0.1"/>)"),
+                 4, "'nan' is not a finite number", dir);
+    expect_error(with(R"(<float name="patch_u" value="-1"/>
+        <float name="patch_v" value="0.1"/>)"),
+                 4, "patch_u = -1 of bsdf 'fabric' must be finite", dir);
+    for (const char* h : {"0", "-1", "10.5"})
+        expect_error(
+            with(k_patch_size + "\n<float name=\"height_scale\" value=\"" + h + "\"/>"),
+            5, fmt::format("height_scale = {} of bsdf 'fabric' is outside (0, 10]", h),
+            dir);
+    expect_error(with(k_patch_size + "\n<float name=\"foo\" value=\"1\"/>"), 5,
+                 "unsupported property 'foo' of bsdf 'fabric'", dir);
+    expect_error(
+        rect + R"(<bsdf type="fabric"><string name="filename" value="skew.json"/>)"
+            + k_patch_size + k_thread_bsdf + "</bsdf></shape>",
+        4, "needs a patch with lattice a = (ax, 0, 0) and b = (0, by, 0)", dir);
+
+    // Its yarn bsdfs.
+    expect_error(
+        with(k_patch_size, R"(<bsdf type="diffuse" name="warp"/>)" + hair_weft), 4,
+        "the warp yarns of bsdf 'fabric' need a fiber bsdf (hair or thread), not "
+        "bsdf 'diffuse'",
+        dir);
+    expect_error(with(k_patch_size, R"(<bsdf type="hair" name="warp"/>)"), 4,
+                 "bsdf 'fabric' has no bsdf for its weft yarns", dir);
+    expect_error(with(k_patch_size, hair_weft + "\n<bsdf type=\"hair\" name=\"pile\"/>"),
+                 5, "a bsdf inside bsdf 'fabric' is named 'warp', 'weft' or nothing",
+                 dir);
+    expect_error(with(k_patch_size, hair_weft + "\n" + fabric_bsdf(k_patch_size, "")), 5,
+                 "cannot be nested in another bsdf", dir);
+}
+
+TEST(SceneBuild, BuiltFabricRendersInThePathTracer) {
+    TempDir dir("scene_build_fabric_render");
+    write_full_scene_files(dir);
+    write_patch(dir);
+    const render::Scene s = build(R"(<sensor type="perspective">
+    <float name="fov" value="60"/>
+    <transform name="to_world">
+        <lookat origin="0, -3, 2" target="0, 0, 0.3" up="0, 0, 1"/>
+    </transform>
+    <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+    <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+</sensor>
+<emitter type="constant"/>)" + k_fabric_shapes,
+                                  dir);
+    EXPECT_NO_THROW(render::PathTracer{s});
+    const render::RenderResult r = render::render(s, {.progress = false});
+    ASSERT_EQ(r.image.pixels.size(), 16u);
+    int cloth = 0;  // pixels darker than the sky (radiance 1): the yarns absorb
+    for (const auto& p : r.image.pixels) {
+        for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(p[c])) << p[c];
+        cloth += int(p[0] + p[1] + p[2] < 2.9f);
+    }
+    EXPECT_GE(cloth, 2);
 }
 
 }  // namespace

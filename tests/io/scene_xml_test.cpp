@@ -1,13 +1,18 @@
 // parse_scene_file / parse_scene_string on hand-written Mitsuba 3 scenes: the scene of
 // shared/reference/formats.md sec. 1c, lookat and transform composition against hand
 // computations, defaults and $substitution, includes, refs, the typed getters and the
-// unused-property check, and errors that carry the right file:line.
+// unused-property check, and errors that carry the right file:line; write_scene_xml by
+// round trips (parse, write, parse gives the same tree, bit for bit).
 
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <string>
+#include <variant>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <loom/core/error.h>
@@ -438,6 +443,227 @@ TEST(SceneXml, CheckAllUsedReportsWhatNobodyRead) {
     EXPECT_EQ(top.message(), "unsupported shape 'obj' inside scene");
     s->children_of("shape");
     EXPECT_NO_THROW(s->check_all_used());
+}
+
+// ---- write_scene_xml
+
+/// \p v as text that tells any two different values apart: the alternative, then numbers
+/// as hex floats (exact; -0 is not 0).
+std::string exact(const Property::Value& v) {
+    struct Visitor {
+        std::string operator()(double x) const { return fmt::format("{:a}", x); }
+        std::string operator()(long long x) const { return fmt::format("{}", x); }
+        std::string operator()(bool x) const { return x ? "true" : "false"; }
+        std::string operator()(const std::string& x) const { return x; }
+        std::string operator()(const RGB& c) const {
+            return fmt::format("{:a} {:a} {:a}", c[0], c[1], c[2]);
+        }
+        std::string operator()(const Point3<double>& p) const {
+            return fmt::format("{:a} {:a} {:a}", p.x, p.y, p.z);
+        }
+        std::string operator()(const Vec3<double>& d) const {
+            return fmt::format("{:a} {:a} {:a}", d.x, d.y, d.z);
+        }
+        std::string operator()(const Matrix4& m) const {
+            std::string text;
+            for (int i = 0; i < 16; ++i) text += fmt::format("{:a} ", m(i / 4, i % 4));
+            return text;
+        }
+    };
+    return fmt::format("{}: {}", v.index(), std::visit(Visitor{}, v));
+}
+
+/// Which object of the second tree each object of the first one is, and back.
+struct Correspondence {
+    std::map<const SceneObject*, const SceneObject*> forth, back;
+};
+
+/// Expects \p b to be \p a again: the same categories, types, names, ids (where \p a has
+/// one), properties with bit-identical values, and children in the same order, an object
+/// that appears twice in one tree being one object in the other too. \p path names the
+/// object in failures.
+void expect_same(const SceneObject& a, const SceneObject& b, const std::string& path,
+                 Correspondence& seen) {
+    EXPECT_EQ(b.category, a.category) << path;
+    EXPECT_EQ(b.type, a.type) << path;
+    if (!a.id.empty()) {
+        EXPECT_EQ(b.id, a.id) << path;
+    }
+    EXPECT_EQ(b.name, a.name) << path;
+    ASSERT_EQ(b.properties.size(), a.properties.size()) << path;
+    for (std::size_t i = 0; i < a.properties.size(); ++i) {
+        EXPECT_EQ(b.properties[i].name, a.properties[i].name) << path;
+        EXPECT_EQ(exact(b.properties[i].value), exact(a.properties[i].value))
+            << path << " " << a.properties[i].name;
+    }
+    ASSERT_EQ(b.children.size(), a.children.size()) << path;
+    for (std::size_t i = 0; i < a.children.size(); ++i) {
+        const SceneObject* child_a = a.children[i].get();
+        const SceneObject* child_b = b.children[i].get();
+        std::string child_path = fmt::format("{}/{}[{}]", path, child_a->category, i);
+        auto [forth, new_a] = seen.forth.emplace(child_a, child_b);
+        auto [back, new_b] = seen.back.emplace(child_b, child_a);
+        EXPECT_EQ(forth->second, child_b) << child_path << " is shared in the first only";
+        EXPECT_EQ(back->second, child_a) << child_path << " is shared in the second only";
+        if (new_a && new_b) expect_same(*child_a, *child_b, child_path, seen);
+    }
+}
+
+void expect_same(const SceneObject& a, const SceneObject& b) {
+    Correspondence seen;
+    expect_same(a, b, "scene", seen);
+}
+
+std::size_t count(const std::string& text, const std::string& part) {
+    std::size_t n = 0;
+    for (auto at = text.find(part); at != std::string::npos; at = text.find(part, at + 1))
+        ++n;
+    return n;
+}
+
+/// A scene of two files with defaults, a define, a bsdf shared by two shapes, a named
+/// ref and a string that needs escaping.
+ObjectPtr included_scene(const TempDir& dir) {
+    std::filesystem::create_directories(dir.path() / "parts");
+    dir.write("parts/materials.xml",
+              "<scene version=\"3.0.0\">\n"
+              "  <default name=\"tint\" value=\"0.1\"/>\n"
+              "  <texture type=\"bitmap\" id=\"wood\">\n"
+              "    <string name=\"filename\" value=\"wood.exr\"/></texture>\n"
+              "  <bsdf type=\"diffuse\" id=\"mat\"><ref name=\"reflectance\" "
+              "id=\"wood\"/></bsdf>\n"
+              "</scene>\n");
+    std::filesystem::path main = dir.write(
+        "main.xml",
+        scene(
+            "<default name=\"albedo\" value=\"0.5\"/>\n"
+            "<include filename=\"parts/materials.xml\"/>\n"
+            "<bsdf type=\"plastic\" id=\"coat\">\n"
+            "  <rgb name=\"diffuse_reflectance\" value=\"$albedo, $tint, 0.3\"/>\n"
+            "  <string name=\"note\" value=\"a &amp; b &lt; &quot;c&quot;&#10;d\"/>\n"
+            "</bsdf>\n"
+            "<shape type=\"sphere\"><float name=\"radius\" value=\"$r\"/>"
+            "<ref id=\"mat\"/></shape>\n"
+            "<shape type=\"obj\" name=\"mesh\"><string name=\"filename\" "
+            "value=\"m.obj\"/>\n"
+            "  <boolean name=\"face_normals\" value=\"true\"/>"
+            "<vector name=\"dir\" value=\"0.1, -2, 1e-30\"/><ref id=\"mat\"/></shape>"));
+    return parse_scene_file(main, {{"albedo", "0.25"}, {"r", "0.7"}});
+}
+
+TEST(SceneXmlWrite, TheFormatsSceneRoundTrips) {
+    TempDir dir("scene_xml_write_formats");
+    ObjectPtr s = parse_scene_file(dir.write("scene.xml", FormatsScene));
+    std::string text = write_scene_xml(*s);
+    EXPECT_TRUE(text.starts_with("<scene version=\"3.0.0\">\n")) << text;
+    EXPECT_EQ(text.find('$'), std::string::npos) << text;
+    EXPECT_EQ(text.find("<default"), std::string::npos) << text;
+    EXPECT_EQ(count(text, "type=\"hair\""), 1u) << text;  // written once
+    EXPECT_EQ(count(text, "<ref id=\"thread\"/>"), 2u) << text;
+    ObjectPtr again = parse(text);
+    expect_same(*s, *again);
+    EXPECT_EQ(again->children.at(4)->children.at(0), again->children.at(3));
+    EXPECT_EQ(again->children.at(5)->children.at(0), again->children.at(3));
+}
+
+TEST(SceneXmlWrite, IncludesDefinesAndASharedRefRoundTrip) {
+    TempDir dir("scene_xml_write_include");
+    ObjectPtr s = included_scene(dir);
+    ASSERT_EQ(s->children.size(), 5u);
+    std::string text = write_scene_xml(*s);
+    for (const char* resolved : {"$", "<default", "<include"})
+        EXPECT_EQ(text.find(resolved), std::string::npos) << resolved << " in " << text;
+    EXPECT_EQ(count(text, "<ref id=\"mat\"/>"), 2u) << text;
+    EXPECT_EQ(count(text, "<ref name=\"reflectance\" id=\"wood\"/>"), 1u) << text;
+    ObjectPtr again = parse(text);
+    expect_same(*s, *again);
+    EXPECT_EQ(again->children.at(2)->get_rgb("diffuse_reflectance"),
+              RGB(Float(0.25), Float(0.1), Float(0.3)));
+    EXPECT_EQ(again->children.at(2)->get_string("note"), "a & b < \"c\"\nd");
+    EXPECT_EQ(again->children.at(3)->children.at(0), again->children.at(1));
+    EXPECT_EQ(again->children.at(4)->children.at(0), again->children.at(1));
+    EXPECT_EQ(again->children.at(1)->find_child("reflectance")->get_string("filename"),
+              (dir.path() / "parts/wood.exr").string());
+}
+
+TEST(SceneXmlWrite, AComposedTransformComesBackBitExact) {
+    // Irrational entries that need all 17 digits, and a product whose first row is
+    // (-1, -0, 0, -2): multiplied by the identity, the -0 would become 0.
+    for (const char* ops :
+         {"<scale value=\"0.3, 2, 1.7\"/><rotate value=\"1, 2, 3\" angle=\"31\"/>"
+          "<lookat origin=\"1, 2.5, -4\" target=\"0.1, 0, 0.3\" up=\"0, 1, 0\"/>",
+          "<matrix value=\"1 0 0 0  0 -1 0 0  0 -1 1 0  0 0 0 1\"/>"
+          "<matrix value=\"-1 0 0 -2  0 1 0 0  0 0 1 0  0 0 0 1\"/>"}) {
+        ObjectPtr s = parse(scene("<shape type=\"sphere\"><transform name=\"to_world\">"
+                                  + std::string(ops) + "</transform></shape>"));
+        std::string text = write_scene_xml(*s);
+        EXPECT_EQ(count(text, "<matrix value="), 1u) << text;
+        Matrix4 m = s->children.at(0)->get_transform("to_world");
+        Matrix4 back = parse(text)->children.at(0)->get_transform("to_world");
+        for (int i = 0; i < 16; ++i)
+            EXPECT_EQ(fmt::format("{:a}", back(i / 4, i % 4)),
+                      fmt::format("{:a}", m(i / 4, i % 4)))
+                << ops << ": entry " << i;
+    }
+}
+
+TEST(SceneXmlWrite, WritingWhatItReadIsStable) {
+    TempDir dir("scene_xml_write_stable");
+    for (ObjectPtr s :
+         {parse_scene_file(dir.write("scene.xml", FormatsScene)), included_scene(dir)}) {
+        std::string text = write_scene_xml(*s);
+        EXPECT_EQ(write_scene_xml(*parse(text)), text);
+    }
+}
+
+TEST(SceneXmlWrite, ASharedObjectWithoutAnIdGetsANewOne) {
+    auto object = [](const char* category, const char* type, std::string id = "") {
+        auto o = std::make_shared<SceneObject>();
+        o->category = category;
+        o->type = type;
+        o->id = std::move(id);
+        return o;
+    };
+    auto root = object("scene", "scene");
+    auto shared = object("bsdf", "diffuse");
+    auto taken = object("bsdf", "conductor", "bsdf_1");  // the first new id is in use
+    auto first = object("shape", "sphere"), second = object("shape", "sphere");
+    first->children = {shared};
+    second->children = {shared};
+    root->children = {taken, first, second};
+    std::string text = write_scene_xml(*root);
+    EXPECT_EQ(count(text, "<bsdf type=\"diffuse\" id=\"bsdf_2\"/>"), 1u) << text;
+    EXPECT_EQ(count(text, "<ref id=\"bsdf_2\"/>"), 1u) << text;
+    ObjectPtr again = parse(text);
+    expect_same(*root, *again);
+    EXPECT_EQ(again->children.at(2)->children.at(0),
+              again->children.at(1)->children.at(0));
+}
+
+TEST(SceneXmlWrite, WhatTheXmlCannotSayIsAnError) {
+    // A define's value is not substituted again: a '$' can reach the tree.
+    ObjectPtr dollar =
+        parse(scene("<bsdf type=\"x\">\n<string name=\"price\" value=\"$cost\"/></bsdf>"),
+              {{"cost", "$5"}});
+    Error e = error_of([&] { write_scene_xml(*dollar); });
+    EXPECT_EQ(e.message(),
+              "cannot write '$5': Mitsuba XML has no way to write a '$' in a value");
+    EXPECT_EQ(e.where(), "<string>:3");
+
+    auto root = std::make_shared<SceneObject>();
+    root->category = root->type = "scene";
+    for (const char* type : {"diffuse", "conductor"}) {
+        auto bsdf = std::make_shared<SceneObject>();
+        bsdf->category = "bsdf";
+        bsdf->type = type;
+        bsdf->id = "m";
+        bsdf->where = {"a.xml", int(root->children.size()) + 1};
+        root->children.push_back(bsdf);
+    }
+    Error twice = error_of([&] { write_scene_xml(*root); });
+    EXPECT_EQ(twice.message(),
+              "two different objects have the id 'm' (the first at a.xml:1)");
+    EXPECT_EQ(twice.where(), "a.xml:2");
 }
 
 }  // namespace

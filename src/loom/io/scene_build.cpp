@@ -118,8 +118,10 @@ double float_at_least(const SceneObject& obj, std::string_view name, double fall
     return value;
 }
 
-/// \brief The float property \p name, checked to be finite and positive.
-double positive_float(const SceneObject& obj, std::string_view name, double fallback) {
+/// \brief The float property \p name, checked to be finite and positive (required when
+/// \p fallback is empty).
+double positive_float(const SceneObject& obj, std::string_view name,
+                      std::optional<double> fallback = {}) {
     const double value = obj.get_float(name, fallback);
     if (!(std::isfinite(value) && value > 0))
         throw Error(
@@ -319,13 +321,18 @@ render::Material hair_bsdf(const SceneObject& bsdf) {
         "scale_tilt, eta int_ior / ext_ior)");
 }
 
-/// Loom's `thread`: a loom.thread/1 file, optionally with its sigma_a replaced.
+/// Loom's `thread`: a loom.thread/1 file, optionally with its sigma_a replaced and its
+/// longitudinal roughnesses scaled by alpha_scale.
 render::Material thread_bsdf(const SceneObject& bsdf) {
     fiber::ThreadParams<double, 3> p = read_thread_file(existing_file(bsdf));
     if (has(bsdf, "sigma_a")) {
         const RGB sigma_a = bsdf.get_rgb("sigma_a");
         for (int i = 0; i < 3; ++i) p.sigma_a[i] = double(sigma_a[i]);
     }
+    // alpha_scale multiplies the three longitudinal roughnesses (supplement Fig. 12's
+    // sweep); the model then checks that they stay in [0.01, 1].
+    const double alpha_scale = bsdf.get_float("alpha_scale", 1.0);
+    for (double& a : p.beta_m) a *= alpha_scale;
     return checked(bsdf, [&] {
         return render::FiberMaterial{
             fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(p))};
@@ -668,6 +675,59 @@ Geometry build_geometry(const SceneObject& s) {
 }
 
 // ---------------------------------------------------------------------------------------
+// Two-scale fabrics: Loom's bsdf `fabric` on a triangle mesh with UVs
+
+/// The largest `height_scale` of a `fabric` (render::fabric_from_patch's bound).
+constexpr double k_max_height_scale = 10;
+
+/// \brief The Error for the `fabric` \p bsdf on \p shape, which is not a triangle mesh
+/// (\p mesh false) or is one without UVs.
+[[noreturn]] void fabric_needs_uvs(const SceneObject& shape, const SceneObject& bsdf,
+                                   bool mesh) {
+    fail(shape, fmt::format("{} {}; bsdf 'fabric' ({}) needs a triangle mesh with one UV "
+                            "per vertex (obj with vt, ply with u and v, rectangle, "
+                            "cylinder)",
+                            shape.label(), mesh ? "has no UVs" : "is not a triangle mesh",
+                            bsdf.where.str()));
+}
+
+/// \brief The patch of the `fabric` \p bsdf: the plies of its loom.patch/1 file as
+/// strands in patch space, z scaled by `height_scale` (as render::fabric_from_patch
+/// does), and the UV size of one patch. The materials are left to the caller.
+render::FabricDesc fabric_patch(const SceneObject& bsdf) {
+    render::FabricDesc f;
+    f.patch_u = float(positive_float(bsdf, "patch_u"));
+    f.patch_v = float(positive_float(bsdf, "patch_v"));
+    const double height_scale = bsdf.get_float("height_scale", 1);
+    if (!(height_scale > 0 && height_scale <= k_max_height_scale))
+        throw Error(fmt::format("height_scale = {} of {} is outside (0, {}]",
+                                height_scale, bsdf.label(), k_max_height_scale),
+                    where_of(bsdf, "height_scale"));
+    const std::filesystem::path path = existing_file(bsdf);
+    const PatchFile patch = read_patch_file(path);
+    if (!(patch.a.x() > 0 && patch.a.y() == 0 && patch.a.z() == 0 && patch.b.x() == 0
+          && patch.b.y() > 0 && patch.b.z() == 0))
+        throw Error(
+            fmt::format("{} needs a patch with lattice a = (ax, 0, 0) and b = (0, "
+                        "by, 0), ax, by > 0; '{}' has a = ({}), b = ({})",
+                        bsdf.label(), path.string(), fmt::join(patch.a, ", "),
+                        fmt::join(patch.b, ", ")),
+            where_of(bsdf, "filename"));
+    f.ax = float(patch.a.x());
+    f.by = float(patch.b.y());
+    for (const PatchPly& ply : patch.plies) {
+        CurveSet& set = ply.warp ? f.warp : f.weft;
+        set.strand_begin.push_back(std::uint32_t(set.points.size()));
+        for (const auto& q : ply.control) {
+            set.points.push_back(
+                to_point3f(Eigen::Vector3d(q[0], q[1], q[2] * height_scale)));
+            set.radii.push_back(float(ply.radius));
+        }
+    }
+    return f;
+}
+
+// ---------------------------------------------------------------------------------------
 // Integrator, sensor, film, sampler
 
 /// `path`: max_depth (default -1, unbounded) and rr_depth (default 5).
@@ -770,18 +830,21 @@ void apply_fov(const SceneObject& sensor, render::CameraDesc& camera) {
     camera.fov_along_x = axis == FovAxis::X;
 }
 
-/// \brief The bsdfs of a `patch`'s warp and weft yarns: its bsdfs named "warp" and
-/// "weft", each defaulting to the unnamed one (null if there is none).
-std::array<ObjectPtr, 2> patch_bsdfs(const SceneObject& shape) {
+/// \brief The bsdfs of the warp and weft yarns of \p owner (a `patch` shape or a
+/// `fabric` bsdf): its bsdfs named "warp" and "weft", each defaulting to the unnamed one
+/// (null if there is none).
+std::array<ObjectPtr, 2> patch_bsdfs(const SceneObject& owner) {
     std::array<ObjectPtr, 3> by_role;  // warp, weft, unnamed
-    for (const ObjectPtr& bsdf : shape.children_of("bsdf")) {
+    for (const ObjectPtr& bsdf : owner.children_of("bsdf")) {
         const int role = bsdf->name == "warp" ? 0 : bsdf->name == "weft" ? 1 : 2;
         if (role == 2 && !bsdf->name.empty())
-            fail(*bsdf, fmt::format("a bsdf inside shape 'patch' is named 'warp', 'weft' "
-                                    "or nothing, not '{}'",
-                                    bsdf->name));
+            fail(*bsdf,
+                 fmt::format("a bsdf inside {} is named 'warp', 'weft' or nothing, "
+                             "not '{}'",
+                             owner.label(), bsdf->name));
         if (by_role[std::size_t(role)])
-            fail(*bsdf, "a second bsdf for the same yarns of shape 'patch'");
+            fail(*bsdf,
+                 fmt::format("a second bsdf for the same yarns of {}", owner.label()));
         by_role[std::size_t(role)] = bsdf;
     }
     return {by_role[0] ? by_role[0] : by_role[2], by_role[1] ? by_role[1] : by_role[2]};
@@ -798,6 +861,10 @@ private:
     void add_sensor(const SceneObject& sensor);
     void add_shape(const SceneObject& shape);
     void add_patch(const SceneObject& shape);
+    void add_fabric_shape(const SceneObject& shape, const SceneObject& bsdf);
+    int fabric(const SceneObject& bsdf);
+    int yarn_material(const SceneObject& fabric, const SceneObject* bsdf,
+                      std::string_view role);
     void add_light(const SceneObject& emitter);
     int material(const SceneObject& bsdf);
     int default_material();
@@ -806,6 +873,7 @@ private:
 
     render::Scene m_scene;
     std::map<const SceneObject*, int> m_material_of;
+    std::map<const SceneObject*, int> m_fabric_of;  ///< index in Scene::fabrics
     std::optional<int> m_default_material;
 };
 
@@ -845,9 +913,11 @@ void SceneBuilder::add_sensor(const SceneObject& sensor) {
 
 void SceneBuilder::add_shape(const SceneObject& shape) {
     if (shape.type == "patch") return add_patch(shape);
+    const ObjectPtr bsdf = single_child(shape, "bsdf");
+    if (bsdf && bsdf->type == "fabric") return add_fabric_shape(shape, *bsdf);
     Geometry geometry = build_geometry(shape);
     const bool curves = std::holds_alternative<CurveSet>(geometry);
-    const int material = shape_material(shape, single_child(shape, "bsdf").get(), curves);
+    const int material = shape_material(shape, bsdf.get(), curves);
     const RGB emitted =
         area_radiance(shape, std::holds_alternative<TriangleMesh>(geometry));
     shape.check_all_used();
@@ -857,6 +927,8 @@ void SceneBuilder::add_shape(const SceneObject& shape) {
 void SceneBuilder::add_patch(const SceneObject& shape) {
     std::array<CurveSet, 2> sets = patch_shape(shape);
     const std::array<ObjectPtr, 2> bsdfs = patch_bsdfs(shape);
+    for (const ObjectPtr& bsdf : bsdfs)
+        if (bsdf && bsdf->type == "fabric") fabric_needs_uvs(shape, *bsdf, false);
     std::array<int, 2> materials = {-1, -1};  // -1: the patch has no such yarns
     for (std::size_t role = 0; role < 2; ++role)
         if (!sets[role].points.empty())
@@ -873,6 +945,55 @@ void SceneBuilder::add_patch(const SceneObject& shape) {
                 render::Shape{std::move(sets[role]), materials[role], RGB(0)});
 }
 
+/// \brief A shape whose bsdf is a `fabric`: a triangle mesh with UVs, not emitting. Its
+/// own material is the warp's (the renderer shades it with the fabric's).
+void SceneBuilder::add_fabric_shape(const SceneObject& shape, const SceneObject& bsdf) {
+    Geometry geometry = build_geometry(shape);
+    const auto* mesh = std::get_if<TriangleMesh>(&geometry);
+    if (!mesh || mesh->uvs.size() != mesh->positions.size())
+        fabric_needs_uvs(shape, bsdf, mesh != nullptr);
+    if (const ObjectPtr emitter = single_child(shape, "emitter"))
+        fail(*emitter, fmt::format("an area emitter on {} with bsdf 'fabric' is not "
+                                   "supported (a fabric does not emit)",
+                                   shape.label()));
+    const int index = fabric(bsdf);
+    shape.check_all_used();
+    m_scene.shapes.push_back(
+        render::Shape{std::move(geometry),
+                      m_scene.fabrics[std::size_t(index)].warp_material, RGB(0), index});
+}
+
+/// The index of the `fabric` \p bsdf in Scene::fabrics, built once per object (a
+/// `<ref>` shares it).
+int SceneBuilder::fabric(const SceneObject& bsdf) {
+    if (auto it = m_fabric_of.find(&bsdf); it != m_fabric_of.end()) return it->second;
+    render::FabricDesc f = fabric_patch(bsdf);
+    const std::array<ObjectPtr, 2> yarns = patch_bsdfs(bsdf);
+    f.warp_material = yarn_material(bsdf, yarns[0].get(), "warp");
+    f.weft_material = yarn_material(bsdf, yarns[1].get(), "weft");
+    bsdf.check_all_used();
+    m_scene.fabrics.push_back(std::move(f));
+    const int index = int(m_scene.fabrics.size()) - 1;
+    m_fabric_of[&bsdf] = index;
+    return index;
+}
+
+/// \brief The fiber material of the \p role ("warp" or "weft") yarns of the `fabric`
+/// \p fabric from \p bsdf (null: none given).
+int SceneBuilder::yarn_material(const SceneObject& fabric, const SceneObject* bsdf,
+                                std::string_view role) {
+    if (!bsdf)
+        fail(fabric, fmt::format("{} has no bsdf for its {} yarns; nest a fiber bsdf "
+                                 "(hair or thread) named '{}', or one unnamed for both",
+                                 fabric.label(), role, role));
+    const int index = material(*bsdf);
+    if (!is_fiber(m_scene.materials[std::size_t(index)]))
+        fail(fabric, fmt::format("the {} yarns of {} need a fiber bsdf (hair or thread), "
+                                 "not {} ({})",
+                                 role, fabric.label(), bsdf->label(), bsdf->where.str()));
+    return index;
+}
+
 void SceneBuilder::add_light(const SceneObject& emitter) {
     m_scene.lights.push_back(build_light(emitter));
     emitter.check_all_used();
@@ -880,6 +1001,10 @@ void SceneBuilder::add_light(const SceneObject& emitter) {
 
 /// The index of \p bsdf's material, built once per object (a `<ref>` shares it).
 int SceneBuilder::material(const SceneObject& bsdf) {
+    if (bsdf.type == "fabric")
+        fail(bsdf,
+             "bsdf 'fabric' cannot be nested in another bsdf; it must be the bsdf "
+             "of a triangle-mesh shape with UVs");
     if (bsdf.type == "twosided") {
         const ObjectPtr inner = single_child(bsdf, "bsdf");
         if (!inner) fail(bsdf, "bsdf 'twosided' needs a nested bsdf");

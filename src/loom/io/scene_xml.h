@@ -191,4 +191,30 @@ std::shared_ptr<const SceneObject> parse_scene_string(
     std::string_view text, const std::filesystem::path& base_dir,
     const SceneDefines& defines = {});
 
+/// \brief The Mitsuba 3 XML of a parsed scene: what Loom read, with every `<default>`,
+/// `$name` and `<include>` already resolved, so the text has none of them.
+///
+/// The root is written as `<scene version="3.0.0">`, each object as its category's tag
+/// with its type=, id= and name= (those not empty), properties before nested objects,
+/// each in its own order. Properties are typed tags: float, integer, boolean, string,
+/// rgb and point or vector (value="x, y, z"), and a transform as one `<matrix>` of its 16
+/// numbers row-major. Numbers are written in the shortest form that reads back to the
+/// same bits; attribute values are XML-escaped (tabs and line breaks as character
+/// references); filenames, already absolute after parsing, are written as they are. An
+/// object that appears more than once (the same shared_ptr: one bsdf used by two shapes)
+/// is written at its first place and then as `<ref id="..."/>` (`<ref name="..."
+/// id="..."/>` for a named child), and one without an id gets a new one ("bsdf_1"); a
+/// named copy of an object with the same id, which a `<ref name= id=>` makes, is written
+/// as such a ref too.
+///
+/// For every \p root that parse_scene_file or parse_scene_string returns,
+/// parse_scene_string(write_scene_xml(root)) gives the same tree: the same categories,
+/// types, ids, names, properties with bit-identical values and children in the same
+/// order, sharing the same objects (only the source locations differ).
+///
+/// Throws Error for what Mitsuba XML cannot express: a `$` in a value (it would be read
+/// as a parameter) and two different objects with the same id, at the object's or the
+/// property's file:line.
+std::string write_scene_xml(const SceneObject& root);
+
 }  // namespace loom::io

@@ -1,0 +1,76 @@
+<!-- Woven cloth wrapped around a cylinder (two-scale rendering, docs/render.md): a patch
+     from `loom weave` instanced over the cylinder's UVs, thread BCSDF yarns, a square
+     area light to the left of the camera and a dim sky. The defaults render a plain weave
+     in undyed thread:
+       loom weave --pattern plain --out plain.json
+       loom render scenes/fabric_cylinder.xml -D patch=plain.json --out cloth.exr
+     patch_u / patch_v: the UV extent of one patch, its lattice (a along the weft, b
+     along the warp, in mm) over the circumference 2 pi 30 mm and the height 80 mm: the
+     defaults fit `loom weave`'s 2 mm plain repeat;
+     warp_sigma / weft_sigma: the yarns' absorption (per thread radius); alpha_scale and
+     height_scale: the longitudinal roughness and the yarn amplitude (supplement Fig. 12). -->
+<scene version="3.0.0">
+    <default name="spp" value="64"/>
+    <default name="res" value="384"/>
+    <default name="patch" value="plain_patch.json"/>
+    <default name="patch_u" value="0.0106103"/>
+    <default name="patch_v" value="0.025"/>
+    <default name="warp_sigma" value="0.28"/>
+    <default name="weft_sigma" value="0.28"/>
+    <default name="alpha_scale" value="1"/>
+    <default name="height_scale" value="1"/>
+    <integrator type="path">
+        <integer name="max_depth" value="24"/>
+    </integrator>
+    <sensor type="perspective">
+        <float name="fov" value="32"/>
+        <transform name="to_world">
+            <lookat origin="0, -160, 30" target="0, 0, 0" up="0, 0, 1"/>
+        </transform>
+        <sampler type="independent">
+            <integer name="sample_count" value="$spp"/>
+        </sampler>
+        <film type="hdrfilm">
+            <integer name="width" value="$res"/>
+            <integer name="height" value="$res"/>
+        </film>
+    </sensor>
+    <emitter type="constant">
+        <rgb name="radiance" value="0.03"/>
+    </emitter>
+    <shape type="rectangle">
+        <transform name="to_world">
+            <scale value="15"/>
+            <rotate x="1" angle="-90"/>
+            <rotate z="1" angle="-35"/>
+            <translate value="-90, -130, 50"/>
+        </transform>
+        <emitter type="area">
+            <rgb name="radiance" value="200"/>
+        </emitter>
+    </shape>
+    <bsdf type="thread" id="warp">
+        <string name="filename" value="thread_sim3d.json"/>
+        <rgb name="sigma_a" value="$warp_sigma"/>
+        <float name="alpha_scale" value="$alpha_scale"/>
+    </bsdf>
+    <bsdf type="thread" id="weft">
+        <string name="filename" value="thread_sim3d.json"/>
+        <rgb name="sigma_a" value="$weft_sigma"/>
+        <float name="alpha_scale" value="$alpha_scale"/>
+    </bsdf>
+    <!-- Radius 30 mm, 80 mm tall: u = angle / 2 pi, v along the axis (docs/scenes.md). -->
+    <shape type="cylinder">
+        <point name="p0" value="0, 0, -40"/>
+        <point name="p1" value="0, 0, 40"/>
+        <float name="radius" value="30"/>
+        <bsdf type="fabric">
+            <string name="filename" value="$patch"/>
+            <float name="patch_u" value="$patch_u"/>
+            <float name="patch_v" value="$patch_v"/>
+            <float name="height_scale" value="$height_scale"/>
+            <ref name="warp" id="warp"/>
+            <ref name="weft" id="weft"/>
+        </bsdf>
+    </shape>
+</scene>

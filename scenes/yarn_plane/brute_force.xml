@@ -1,0 +1,12 @@
+<!-- Fig. 11, brute force: the same patch really tiled 16 x 16 as curves.
+     loom render scenes/yarn_plane/brute_force.xml --out brute_force.exr -->
+<scene version="3.0.0">
+    <include filename="common.xml"/>
+    <shape type="patch">
+        <string name="filename" value="../plain_patch.json"/>
+        <integer name="tiles_x" value="16"/>
+        <integer name="tiles_y" value="16"/>
+        <ref name="warp" id="warp"/>
+        <ref name="weft" id="weft"/>
+    </shape>
+</scene>

@@ -1,0 +1,18 @@
+<!-- Fig. 11, two-scale: one stored patch on a two-triangle rectangle, 16 patches a side.
+     loom render scenes/yarn_plane/two_scale.xml --out two_scale.exr -->
+<scene version="3.0.0">
+    <include filename="common.xml"/>
+    <shape type="rectangle">
+        <transform name="to_world">
+            <scale value="16"/>
+            <translate value="16, 16, 0"/>
+        </transform>
+        <bsdf type="fabric">
+            <string name="filename" value="../plain_patch.json"/>
+            <float name="patch_u" value="0.0625"/>
+            <float name="patch_v" value="0.0625"/>
+            <ref name="warp" id="warp"/>
+            <ref name="weft" id="weft"/>
+        </bsdf>
+    </shape>
+</scene>
