@@ -56,11 +56,15 @@ loom_test_suite(render_tests LABEL fast
             render/render_test.cpp
     LIBS loom_render)
 
+loom_test_suite(inverse_tests LABEL fast
+    SOURCES inverse/invert_test.cpp inverse/replay_test.cpp
+    LIBS loom_inverse)
+
 loom_test_suite(io_tests LABEL fast
-    SOURCES io/circles_file_test.cpp io/curve_file_test.cpp io/fit_json_test.cpp
-            io/image_file_test.cpp io/mesh_file_test.cpp io/scene_build_test.cpp
-            io/scene_xml_test.cpp io/sim2d_json_test.cpp io/sim2d_read_test.cpp
-            io/wif_file_test.cpp
+    SOURCES io/capture_file_test.cpp io/circles_file_test.cpp io/curve_file_test.cpp
+            io/fit_json_test.cpp io/image_file_test.cpp io/mesh_file_test.cpp
+            io/scene_build_test.cpp io/scene_xml_test.cpp io/sim2d_json_test.cpp
+            io/sim2d_read_test.cpp io/wif_file_test.cpp
     LIBS loom_io OpenEXR::OpenEXR)
 
 loom_test_suite(app_tests LABEL fast

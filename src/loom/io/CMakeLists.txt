@@ -1,5 +1,6 @@
 # The only module (with apps) that reads and writes files and text.
 add_library(loom_io STATIC
+    capture_file.cpp  capture_file.h
     circles_file.cpp  circles_file.h
     curve_file.cpp    curve_file.h
     fit_json.cpp      fit_json.h
@@ -13,7 +14,7 @@ add_library(loom_io STATIC
     text_scan.cpp     text_scan.h
     wif_file.cpp      wif_file.h
 )
-target_link_libraries(loom_io PUBLIC loom_sim2d loom_fit loom_yarn loom_render loom_core
-    nlohmann_json::nlohmann_json PRIVATE pugixml::pugixml loom_warnings)
+target_link_libraries(loom_io PUBLIC loom_inverse loom_sim2d loom_fit loom_yarn loom_render
+    loom_core nlohmann_json::nlohmann_json PRIVATE pugixml::pugixml loom_warnings)
 target_link_libraries(loom_io PRIVATE OpenEXR::OpenEXR)
 target_include_directories(loom_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})

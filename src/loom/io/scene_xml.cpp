@@ -504,17 +504,16 @@ Eigen::Vector3d perpendicular(const Eigen::Vector3d& d) {
     return {1 + sign * d.x() * d.x() * a, sign * b, -sign * d.x()};
 }
 
-/// Mitsuba's look_at: columns [left, up, dir, origin] (see parse_scene_file).
-Matrix4 look_at(const Element& e) {
-    e.allow({"origin", "target", "up"});
-    Eigen::Vector3d origin = parse_triple(e, "origin");
-    Eigen::Vector3d dir = parse_triple(e, "target") - origin;
-    Eigen::Vector3d up = e.has("up") ? parse_triple(e, "up") : Eigen::Vector3d::Zero();
-    if (dir.squaredNorm() == 0) e.fail("<lookat> origin and target are the same point");
+}  // namespace
+
+Matrix4 look_at(const Eigen::Vector3d& origin, const Eigen::Vector3d& target,
+                Eigen::Vector3d up) {
+    Eigen::Vector3d dir = target - origin;
+    if (dir.squaredNorm() == 0) throw Error("origin and target are the same point");
     dir.normalize();
     if (up.squaredNorm() == 0) up = perpendicular(dir);
     Eigen::Vector3d left = up.cross(dir);
-    if (left.norm() <= 1e-9 * up.norm()) e.fail("<lookat> up is parallel to the view");
+    if (left.norm() <= 1e-9 * up.norm()) throw Error("up is parallel to the view");
     left.normalize();
     Matrix4 m = Matrix4::Identity();
     m.block<3, 1>(0, 0) = left;
@@ -522,6 +521,22 @@ Matrix4 look_at(const Element& e) {
     m.block<3, 1>(0, 2) = dir;
     m.block<3, 1>(0, 3) = origin;
     return m;
+}
+
+namespace {
+
+/// `<lookat origin target [up]>`: io::look_at, its errors at the tag.
+Matrix4 lookat_operation(const Element& e) {
+    e.allow({"origin", "target", "up"});
+    const Eigen::Vector3d origin = parse_triple(e, "origin");
+    const Eigen::Vector3d target = parse_triple(e, "target");
+    const Eigen::Vector3d up =
+        e.has("up") ? parse_triple(e, "up") : Eigen::Vector3d::Zero();
+    try {
+        return look_at(origin, target, up);
+    } catch (const Error& err) {
+        e.fail("<lookat> " + err.message());
+    }
 }
 
 /// One operation inside `<transform>`.
@@ -536,7 +551,7 @@ Matrix4 transform_operation(const Element& e) {
     e.require_empty();
     if (tag == "rotate") return rotation(e);
     if (tag == "matrix") return matrix(e);
-    if (tag == "lookat") return look_at(e);
+    if (tag == "lookat") return lookat_operation(e);
     e.allow({"value", "x", "y", "z"});
     if (tag == "translate") return translation(parse_xyz(e, 0));
     return linear(parse_xyz(e, 1).asDiagonal());

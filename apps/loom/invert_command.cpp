@@ -1,0 +1,90 @@
+// loom invert: thread BCSDF parameters from photographs of a thread (loom.capture/1).
+
+#include <memory>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <loom/core/atomic_file.h>
+#include <loom/core/error.h>
+#include <loom/core/interrupt.h>
+#include <loom/core/timer.h>
+#include <loom/inverse/invert.h>
+#include <loom/io/capture_file.h>
+#include <loom/io/fit_json.h>
+
+#include "commands.h"
+
+namespace loom::app {
+
+namespace {
+
+struct InvertArgs {
+    std::string capture, out = "thread.json";
+    int iterations = 0;  ///< 0: the default stages
+    std::int64_t seed = 0;
+};
+
+std::string describe(const fiber::ThreadParams<double, 3>& t) {
+    return fmt::format(
+        "sigma_a ({:.3f}, {:.3f}, {:.3f}) alpha ({:.3f}, {:.3f}, {:.3f}) "
+        "beta ({:.3f}, {:.3f}, {:.3f}) lambda ({:.3f}, {:.3f}, {:.3f})",
+        t.sigma_a[0], t.sigma_a[1], t.sigma_a[2], t.beta_m[0], t.beta_m[1], t.beta_m[2],
+        t.beta_n[0], t.beta_n[1], t.beta_n[2], t.scale.lambda[0], t.scale.lambda[1],
+        t.scale.lambda[2]);
+}
+
+void run(const InvertArgs& a) {
+    require(a.iterations >= 0 && a.iterations <= 100000,
+            "--iterations must be in [0, 100000]", "command line");
+    require(a.seed >= 0, "--seed must be >= 0", "command line");
+    const inverse::Capture capture = io::read_capture_file(a.capture);
+    inverse::InvertOptions options;
+    options.seed = std::uint64_t(a.seed);
+    if (a.iterations > 0)
+        for (inverse::InvertStage& s : options.stages) s.iterations = a.iterations;
+    InterruptGuard interrupt;
+    options.stop = &interrupt.flag();
+    options.progress = [](int stage, int iteration, double loss,
+                          const fiber::ThreadParams<double, 3>& t) {
+        if (iteration % 25 == 0)
+            spdlog::info("stage {} iteration {}: loss {:.5g}; {}", stage + 1, iteration,
+                         loss, describe(t));
+    };
+    spdlog::info("{}: {} photos; inverting {} parameters", a.capture,
+                 capture.photos.size(), inverse::parameter_names().size());
+    Timer timer;
+    const inverse::InvertResult r = inverse::invert(capture, options);
+    nlohmann::ordered_json source = {{"capture", a.capture},
+                                     {"loss", r.loss},
+                                     {"iterations", r.iterations},
+                                     {"complete", r.complete},
+                                     {"seconds", timer.seconds()}};
+    write_file_atomic(a.out, io::thread_to_json(r.params, source).dump(2) + "\n");
+    spdlog::info("loss {:.5g} after {} iterations ({:.1f} s): {}", r.loss, r.iterations,
+                 timer.seconds(), describe(r.params));
+    if (!r.complete) {
+        spdlog::warn("interrupted: wrote the best parameters so far to {}", a.out);
+        throw Interrupted{};
+    }
+}
+
+}  // namespace
+
+void add_invert_command(CLI::App& app) {
+    auto a = std::make_shared<InvertArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "invert",
+        "Thread BCSDF parameters from photographs of a thread (loom.capture/1)");
+    cmd->add_option("capture", a->capture, "The capture description (JSON)")->required();
+    cmd->add_option("--out", a->out, "Write the loom.thread/1 result here")
+        ->capture_default_str();
+    cmd->add_option("--iterations", a->iterations,
+                    "Adam iterations per coarse-to-fine stage (default: 150, 100, 60)");
+    cmd->add_option("--seed", a->seed, "Seed of the replayed sampling")
+        ->capture_default_str();
+    cmd->callback([a] { run(*a); });
+}
+
+}  // namespace loom::app

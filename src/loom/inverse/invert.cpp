@@ -1,0 +1,209 @@
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include <loom/core/error.h>
+#include <loom/fit/adam.h>
+#include <loom/fit/parameters.h>
+#include <loom/inverse/invert.h>
+#include <loom/inverse/replay.h>
+#include <loom/math/autodiff.h>
+
+namespace loom::inverse {
+
+namespace {
+
+constexpr int k_parameters = 12;
+using D = Dual<k_parameters>;
+
+std::vector<fit::ParameterSpec> parameter_specs(const fiber::ThreadParams<double, 3>& t) {
+    std::vector<fit::ParameterSpec> specs;
+    const char* rgb = "rgb";
+    for (int k = 0; k < 3; ++k)
+        specs.push_back({fmt::format("sigma_a_{}", rgb[k]), t.sigma_a[k], 0, 30, 0.05});
+    for (int p = 0; p < 3; ++p)
+        specs.push_back(
+            {fmt::format("alpha_{}", p), t.beta_m[std::size_t(p)], 0.01, 1, 0.05});
+    for (int p = 0; p < 3; ++p)
+        specs.push_back(
+            {fmt::format("beta_{}", p), t.beta_n[std::size_t(p)], 0.01, 1, 0.05});
+    for (int p = 0; p < 3; ++p)
+        specs.push_back(
+            {fmt::format("lambda_{}", p), t.scale.lambda[std::size_t(p)], 0, 1, 0.05});
+    return specs;
+}
+
+/// The thread parameters at unconstrained \p u, as scalars of type T (Dual: d / du).
+template <typename T>
+fiber::ThreadParams<T, 3> params_at(const std::vector<fit::ParameterSpec>& specs,
+                                    const std::vector<T>& u,
+                                    const fiber::ThreadParams<double, 3>& base) {
+    fiber::ThreadParams<T, 3> t = fiber::cast_params<T>(base);
+    t.scale.form = fiber::ScaleForm::Constant;
+    for (int k = 0; k < 3; ++k) {
+        t.sigma_a[k] = fit::from_unconstrained(specs[std::size_t(k)], u[std::size_t(k)]);
+        t.beta_m[std::size_t(k)] =
+            fit::from_unconstrained(specs[std::size_t(3 + k)], u[std::size_t(3 + k)]);
+        t.beta_n[std::size_t(k)] =
+            fit::from_unconstrained(specs[std::size_t(6 + k)], u[std::size_t(6 + k)]);
+        t.scale.lambda[std::size_t(k)] =
+            fit::from_unconstrained(specs[std::size_t(9 + k)], u[std::size_t(9 + k)]);
+    }
+    return t;
+}
+
+/// A photo box-filtered to the replay's resolution, with its mask (1 where it counts).
+struct Target {
+    ReplayImage replay;
+    std::vector<RGB> pixels;
+    std::vector<float> mask;
+    double norm = 0;  ///< sum_masked |photo|^2
+};
+
+Target make_target(const Capture& capture, const Photo& photo, const InvertStage& stage,
+                   std::uint64_t seed) {
+    const int w = photo.image.width, h = photo.image.height;
+    const int d =
+        (w % stage.downsample == 0 && h % stage.downsample == 0) ? stage.downsample : 1;
+    require(photo.camera.width == w && photo.camera.height == h,
+            fmt::format("photo '{}': the camera's film is {}x{}, the image {}x{}",
+                        photo.name, photo.camera.width, photo.camera.height, w, h),
+            "invert");
+    Target t;
+    t.replay = record_photo(capture, photo, stage.spp, seed, d);
+    const int rw = t.replay.width, rh = t.replay.height;
+    t.pixels.assign(std::size_t(rw) * std::size_t(rh), RGB(0));
+    t.mask.assign(t.pixels.size(), 0.0f);
+    for (int y = 0; y < rh; ++y)
+        for (int x = 0; x < rw; ++x) {
+            RGB sum(0);
+            float m = 0;
+            for (int j = 0; j < d; ++j)
+                for (int i = 0; i < d; ++i) {
+                    const auto& p = photo.image(x * d + i, y * d + j);
+                    sum += RGB(p[0], p[1], p[2]);
+                    m += photo.mask ? (
+                             (*photo.mask)(x * d + i, y * d + j)[0] > 0.5f ? 1.0f : 0.0f)
+                                    : 1.0f;
+                }
+            const std::size_t k = std::size_t(y) * std::size_t(rw) + std::size_t(x);
+            t.pixels[k] = sum / float(d * d);
+            t.mask[k] = m / float(d * d) > 0.5f ? 1.0f : 0.0f;
+            for (int c = 0; c < 3; ++c) t.norm += t.mask[k] * sqr(double(t.pixels[k][c]));
+        }
+    require(t.norm > 0,
+            fmt::format("photo '{}' is black where its mask counts", photo.name),
+            "invert");
+    return t;
+}
+
+template <typename T>
+T target_loss(const Target& t, const fiber::ThreadParams<T, 3>& params) {
+    const std::vector<Spectrum<T, 3>> img =
+        replay(t.replay, fiber::ThreadBcsdf<T, 3>(params));
+    T sum(0);
+    for (std::size_t i = 0; i < img.size(); ++i) {
+        if (t.mask[i] == 0) continue;
+        for (int c = 0; c < 3; ++c) {
+            const T e = img[i][c] - T(t.pixels[i][c]);
+            sum += e * e;
+        }
+    }
+    return sum / T(t.norm);
+}
+
+std::vector<Target> make_targets(const Capture& capture, const InvertStage& stage,
+                                 std::uint64_t seed) {
+    std::vector<Target> targets;
+    for (std::size_t i = 0; i < capture.photos.size(); ++i)
+        targets.push_back(make_target(capture, capture.photos[i], stage, seed + 977 * i));
+    return targets;
+}
+
+}  // namespace
+
+std::vector<std::string> parameter_names() {
+    std::vector<std::string> names;
+    for (const fit::ParameterSpec& s : parameter_specs(fiber::ThreadParams<double, 3>{}))
+        names.push_back(s.name);
+    return names;
+}
+
+double capture_loss(const Capture& capture, const fiber::ThreadParams<double, 3>& params,
+                    const InvertStage& stage, std::uint64_t seed) {
+    double loss = 0;
+    for (const Target& t : make_targets(capture, stage, seed))
+        loss += target_loss(t, params);
+    return loss;
+}
+
+InvertResult invert(const Capture& capture, const InvertOptions& options) {
+    require(!capture.photos.empty(), "the capture has no photos", "invert");
+    require(!options.stages.empty(), "no inversion stages", "invert");
+    InvertResult result;
+    result.params = options.initial;
+    result.params.scale.form = fiber::ScaleForm::Constant;
+    for (std::size_t s = 0; s < options.stages.size(); ++s) {
+        const InvertStage& stage = options.stages[s];
+        require(stage.iterations >= 1 && stage.iterations <= 100000,
+                "stage iterations must be in [1, 100000]", "invert");
+        const std::vector<Target> targets =
+            make_targets(capture, stage, options.seed + s);
+        const std::vector<fit::ParameterSpec> specs = parameter_specs(result.params);
+        std::vector<double> u0, rates;
+        for (const fit::ParameterSpec& p : specs) {
+            u0.push_back(fit::to_unconstrained(
+                p, std::clamp(p.initial, p.lo + 1e-6, p.hi - 1e-6)));
+            rates.push_back(p.learning_rate);
+        }
+        const fiber::ThreadParams<double, 3> base = result.params;
+        int iteration = 0;
+        bool stopped = false;
+        std::vector<double> best_u = u0;
+        double best_loss = Infinity;
+        fit::Objective objective = [&](std::span<const double> u,
+                                       std::span<double> grad) {
+            // After a stop request Adam sees a flat objective and ends on its plateau
+            // test.
+            if (stopped || (options.stop && options.stop->load())) {
+                stopped = true;
+                std::fill(grad.begin(), grad.end(), 0.0);
+                return best_loss;
+            }
+            std::vector<D> du;
+            for (int i = 0; i < k_parameters; ++i)
+                du.push_back(make_variable<k_parameters>(u[std::size_t(i)], i));
+            const fiber::ThreadParams<D, 3> p = params_at(specs, du, base);
+            D loss(0);
+            for (const Target& t : targets) loss += target_loss(t, p);
+            for (int i = 0; i < k_parameters; ++i)
+                grad[std::size_t(i)] = loss.derivatives()[i];
+            if (loss.value() < best_loss) {
+                best_loss = loss.value();
+                best_u.assign(u.begin(), u.end());
+            }
+            result.losses.push_back(loss.value());
+            if (options.progress) {
+                const std::vector<double> uv(u.begin(), u.end());
+                options.progress(int(s), iteration, loss.value(),
+                                 params_at(specs, uv, base));
+            }
+            ++iteration;
+            return loss.value();
+        };
+        fit::AdamOptions adam;
+        adam.max_iterations = stage.iterations;
+        adam.patience = 30;
+        const fit::AdamResult r = fit::minimize_adam(objective, u0, rates, adam);
+        result.iterations += iteration;
+        result.params = params_at(specs, stopped ? best_u : r.u, base);
+        result.loss = stopped ? best_loss : r.loss;
+        if (stopped) {
+            result.complete = false;
+            break;
+        }
+    }
+    return result;
+}
+
+}  // namespace loom::inverse

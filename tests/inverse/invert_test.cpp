@@ -1,0 +1,138 @@
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <loom/core/error.h>
+#include <loom/inverse/invert.h>
+#include <loom/inverse/replay.h>
+
+namespace loom::inverse {
+namespace {
+
+/// A 2-ply thread along x, photographed from two sides under a point light, a
+/// directional light and a dim sky; images rendered by replay from \p truth at \p spp
+/// samples, photo k from stream seed + 977 k: with seed 0 the very sampling a one-stage
+/// inversion of seed 0 replays, whose loss is then exactly 0 at the truth.
+Capture synthetic_capture(const fiber::ThreadParams<double, 3>& truth, int size, int spp,
+                          std::uint64_t seed = 0) {
+    Capture c;
+    StraightThread t;
+    t.start = {-1.2, 0, 0};
+    t.end = {1.2, 0, 0};
+    t.thread_radius = 0.15;
+    t.pitch = 0.6;
+    c.thread = straight_thread_curves(t);
+    c.thread_radius = t.thread_radius;
+    for (int k = 0; k < 2; ++k) {
+        Photo p;
+        p.name = k == 0 ? "front" : "side";
+        const double a = k == 0 ? 0.0 : 0.9;  // camera azimuth about the thread
+        const Eigen::Vector3d origin(0, 3 * std::sin(a), 3 * std::cos(a));
+        const Eigen::Vector3d dir = -origin.normalized(),
+                              up(0, std::cos(a), -std::sin(a));
+        const Eigen::Vector3d left = up.cross(dir).normalized();
+        p.camera.to_world.setIdentity();
+        p.camera.to_world.block<3, 1>(0, 0) = left;
+        p.camera.to_world.block<3, 1>(0, 1) = dir.cross(left);
+        p.camera.to_world.block<3, 1>(0, 2) = dir;
+        p.camera.to_world.block<3, 1>(0, 3) = origin;
+        p.camera.fov_deg = 20;
+        p.camera.width = p.camera.height = size;
+        p.camera.filter = render::PixelFilter::Box;
+        p.lights.push_back(render::PointLight{{1, 2, 3}, RGB(6)});
+        p.lights.push_back(
+            render::DirectionalLight{normalize(Vec3f(-1, -0.5f, -1)), RGB(1)});
+        p.lights.push_back(render::ConstantLight{RGB(0.05f)});
+        c.photos.push_back(p);
+    }
+    for (std::size_t k = 0; k < c.photos.size(); ++k) {
+        const ReplayImage r = record_photo(c, c.photos[k], spp, seed + 977 * k);
+        const auto img = replay(r, fiber::ThreadBcsdf<double, 3>(truth));
+        c.photos[k].image = render::Image(size, size);
+        for (std::size_t i = 0; i < img.size(); ++i)
+            c.photos[k].image.pixels[i] =
+                Spectrum<float, 3>(float(img[i][0]), float(img[i][1]), float(img[i][2]));
+    }
+    return c;
+}
+
+fiber::ThreadParams<double, 3> truth() {
+    fiber::ThreadParams<double, 3> t;
+    t.sigma_a = Spectrum<double, 3>(0.2, 0.7, 1.6);
+    t.beta_m = {0.25, 0.15, 0.35};
+    t.beta_n = {0.6, 0.4, 0.3};
+    t.scale.lambda = {0.25, 0.45, 0.15};
+    return t;
+}
+
+// A synthetic round trip without noise: photos rendered from known parameters with the
+// very sampling the inversion replays, inverted from the default initial values. The
+// loss falls to almost nothing and the parameters the photos determine come back.
+TEST(Invert, RecoversKnownParametersFromSyntheticPhotos) {
+    const fiber::ThreadParams<double, 3> t = truth();
+    const Capture c = synthetic_capture(t, 24, 8);
+    InvertOptions options;
+    options.stages = {{1, 8, 600}};
+    const InvertResult r = invert(c, options);
+    ASSERT_TRUE(r.complete);
+    EXPECT_LT(r.loss, 1e-4 * r.losses.front()) << r.iterations << " iterations";
+    // The lobe shapes come back.
+    for (std::size_t p = 0; p < 3; ++p) {
+        EXPECT_NEAR(r.params.beta_m[p], t.beta_m[p], 0.05 * t.beta_m[p]) << "alpha_" << p;
+        EXPECT_NEAR(r.params.beta_n[p], t.beta_n[p], 0.05 * t.beta_n[p]) << "beta_" << p;
+    }
+    EXPECT_NEAR(r.params.scale.lambda[0], t.scale.lambda[0], 0.05 * t.scale.lambda[0]);
+    // Absorption and the transmitted lobes' energies trade off (lambda_p exp(-sigma_a
+    // c) with c = 2 cos(gamma_t) / cos(theta_t) about 2 over the lit part of the
+    // thread): their products come back, not each factor.
+    for (std::size_t p = 1; p < 3; ++p)
+        for (int k = 0; k < 3; ++k) {
+            const double got =
+                r.params.scale.lambda[p] * std::exp(-2 * r.params.sigma_a[k]);
+            const double want = t.scale.lambda[p] * std::exp(-2 * t.sigma_a[k]);
+            EXPECT_NEAR(got, want, 0.08 * want) << "lobe " << p << " channel " << k;
+        }
+}
+
+// With independent noise in the photos (rendered at other seeds), the inversion still
+// reaches the noise floor: its loss is no more than twice the loss of the true
+// parameters under the same sampling.
+TEST(Invert, ReachesTheNoiseFloorOfNoisyPhotos) {
+    const fiber::ThreadParams<double, 3> t = truth();
+    const Capture c = synthetic_capture(t, 24, 32, 100);
+    InvertOptions options;
+    options.stages = {{2, 8, 150}, {1, 8, 150}};
+    const InvertResult r = invert(c, options);
+    const double floor = capture_loss(c, t, options.stages.back(), options.seed + 1);
+    EXPECT_LT(r.loss, 2 * floor);
+    EXPECT_LT(r.losses.back(), r.losses.front());
+}
+
+TEST(Invert, StopKeepsTheBestParameters) {
+    const Capture c = synthetic_capture(truth(), 16, 4);
+    std::atomic<bool> stop{false};
+    InvertOptions options;
+    options.stages = {{1, 4, 500}};
+    options.stop = &stop;
+    int calls = 0;
+    options.progress = [&](int, int, double, const fiber::ThreadParams<double, 3>&) {
+        if (++calls == 20) stop = true;
+    };
+    const InvertResult r = invert(c, options);
+    EXPECT_FALSE(r.complete);
+    EXPECT_EQ(r.iterations, 20);
+    EXPECT_LE(r.loss, r.losses.front());
+    EXPECT_EQ(parameter_names().size(), 12u);
+}
+
+TEST(Invert, BadCapturesAreRefused) {
+    Capture c = synthetic_capture(truth(), 16, 2);
+    c.photos[0].camera.width = 8;  // film and image disagree
+    EXPECT_THROW(invert(c, {}), Error);
+    Capture empty;
+    EXPECT_THROW(invert(empty, {}), Error);
+}
+
+}  // namespace
+}  // namespace loom::inverse

@@ -1,0 +1,120 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <loom/inverse/replay.h>
+#include <loom/math/autodiff.h>
+#include <loom/render/path_tracer.h>
+
+namespace loom::inverse {
+namespace {
+
+/// A horizontal 2-ply thread seen from the front, lit by a point light, a directional
+/// light and a dim sky.
+Capture test_capture(int size = 24) {
+    Capture c;
+    StraightThread t;
+    t.start = {-1.2, 0, 0};
+    t.end = {1.2, 0, 0};
+    t.thread_radius = 0.15;
+    t.pitch = 0.6;
+    c.thread = straight_thread_curves(t);
+    c.thread_radius = t.thread_radius;
+    Photo p;
+    p.name = "front";
+    p.camera.to_world.setIdentity();
+    p.camera.to_world(0, 0) = -1;  // at (0, 0, 3) looking down -z
+    p.camera.to_world(2, 2) = -1;
+    p.camera.to_world(2, 3) = 3;
+    p.camera.fov_deg = 20;
+    p.camera.width = p.camera.height = size;
+    p.camera.filter = render::PixelFilter::Box;
+    p.lights.push_back(render::PointLight{{1, 2, 3}, RGB(6)});
+    p.lights.push_back(render::DirectionalLight{normalize(Vec3f(-1, -0.5f, -1)), RGB(1)});
+    p.lights.push_back(render::ConstantLight{RGB(0.05f)});
+    c.photos.push_back(p);
+    return c;
+}
+
+fiber::ThreadParams<double, 3> test_params() {
+    fiber::ThreadParams<double, 3> t;
+    t.sigma_a = Spectrum<double, 3>(0.3, 0.8, 1.5);
+    t.beta_m = {0.3, 0.2, 0.4};
+    t.beta_n = {0.5, 0.4, 0.3};
+    t.scale.lambda = {0.3, 0.4, 0.2};
+    return t;
+}
+
+// The replayed image is the direct-lighting render of the path tracer (max_depth 2) of
+// the same thread: same expectation, computed independently.
+TEST(Replay, MatchesThePathTracersDirectLighting) {
+    const Capture c = test_capture();
+    const ReplayImage r = record_photo(c, c.photos[0], 64, 1);
+    const fiber::ThreadBcsdf<float, 3> model(fiber::cast_params<float>(test_params()));
+    const std::vector<Spectrum<float, 3>> img = replay(r, model);
+
+    render::Scene s;
+    s.camera = c.photos[0].camera;
+    s.spp = 256;
+    s.max_depth = 2;
+    s.materials.push_back(render::FiberMaterial{model});
+    s.shapes.push_back({c.thread, 0, RGB(0)});
+    s.lights = c.photos[0].lights;
+    const render::Image ref = render::render(s, {.seed = 2, .progress = false}).image;
+    double a = 0, b = 0;
+    for (std::size_t i = 0; i < img.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            a += img[i][k];
+            b += ref.pixels[i][k];
+        }
+    EXPECT_GT(r.records.size(), 1000u);
+    EXPECT_NEAR(a / b, 1, 0.02);
+}
+
+// With the sampling held fixed, the image is a smooth function of the parameters, and
+// Dual numbers give its exact derivatives: against central differences of the replay.
+TEST(Replay, GradientsMatchFiniteDifferences) {
+    const Capture c = test_capture(12);
+    const ReplayImage r = record_photo(c, c.photos[0], 8, 3);
+    using D = Dual<12>;
+    const fiber::ThreadParams<double, 3> p = test_params();
+    auto with = [&](const fiber::ThreadParams<double, 3>& q) {
+        const std::vector<Spectrum<double, 3>> img =
+            replay(r, fiber::ThreadBcsdf<double, 3>(q));
+        double sum = 0;  // a loss-like functional: weighted sum of squares
+        for (std::size_t i = 0; i < img.size(); ++i)
+            for (int k = 0; k < 3; ++k)
+                sum += (1 + 0.1 * double(k)) * img[i][k] * img[i][k];
+        return sum;
+    };
+    fiber::ThreadParams<D, 3> dp = fiber::cast_params<D>(p);
+    int index = 0;
+    for (int k = 0; k < 3; ++k) dp.sigma_a[k] = make_variable<12>(p.sigma_a[k], index++);
+    for (int k = 0; k < 3; ++k) dp.beta_m[k] = make_variable<12>(p.beta_m[k], index++);
+    for (int k = 0; k < 3; ++k) dp.beta_n[k] = make_variable<12>(p.beta_n[k], index++);
+    for (int k = 0; k < 3; ++k)
+        dp.scale.lambda[k] = make_variable<12>(p.scale.lambda[k], index++);
+    const std::vector<Spectrum<D, 3>> img = replay(r, fiber::ThreadBcsdf<D, 3>(dp));
+    D sum(0);
+    for (std::size_t i = 0; i < img.size(); ++i)
+        for (int k = 0; k < 3; ++k) sum += D(1 + 0.1 * double(k)) * img[i][k] * img[i][k];
+    for (int v = 0; v < 12; ++v) {
+        fiber::ThreadParams<double, 3> plus = p, minus = p;
+        const double h = 1e-5;
+        auto shift = [&](fiber::ThreadParams<double, 3>& q, double s) {
+            const int group = v / 3, k = v % 3;
+            if (group == 0) q.sigma_a[k] += s;
+            if (group == 1) q.beta_m[std::size_t(k)] += s;
+            if (group == 2) q.beta_n[std::size_t(k)] += s;
+            if (group == 3) q.scale.lambda[std::size_t(k)] += s;
+        };
+        shift(plus, h);
+        shift(minus, -h);
+        const double fd = (with(plus) - with(minus)) / (2 * h);
+        EXPECT_NEAR(sum.derivatives()[v], fd, 1e-4 * (std::abs(fd) + 1e-3))
+            << "parameter " << v;
+    }
+}
+
+}  // namespace
+}  // namespace loom::inverse
