@@ -68,10 +68,16 @@ loom_test_suite(io_tests LABEL fast
     LIBS loom_io OpenEXR::OpenEXR)
 
 loom_test_suite(app_tests LABEL fast
-    SOURCES apps/cli_render_test.cpp apps/cli_test.cpp
+    SOURCES apps/cli_invert_test.cpp apps/cli_render_test.cpp apps/cli_test.cpp
     LIBS loom_io loom_core nlohmann_json::nlohmann_json)
-target_compile_definitions(app_tests PRIVATE LOOM_EXE="$<TARGET_FILE:loom>")
-add_dependencies(app_tests loom)
+loom_test_suite(app_slow_tests LABEL slow
+    SOURCES apps/cli_predict_slow_test.cpp
+    LIBS loom_io loom_core)
+foreach(suite app_tests app_slow_tests)
+    target_compile_definitions(${suite} PRIVATE LOOM_EXE="$<TARGET_FILE:loom>"
+        LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(${suite} loom)
+endforeach()
 
 loom_test_suite(fit_tests LABEL fast
     SOURCES fit/adam_test.cpp fit/azimuthal_curve_test.cpp fit/fitter_test.cpp

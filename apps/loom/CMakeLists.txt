@@ -7,6 +7,7 @@ add_executable(loom
     json_output.cpp  json_output.h
     main.cpp
     plotting.cpp   plotting.h
+    predict_command.cpp
     render_command.cpp
     sim2d_command.cpp
     weave_command.cpp

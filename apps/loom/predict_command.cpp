@@ -1,0 +1,198 @@
+// loom predict: photographs of a thread -> its thread BCSDF (inversion) -> the predicted
+// look of a fabric woven from it, wrapped around a cylinder.
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <loom/core/atomic_file.h>
+#include <loom/core/error.h>
+#include <loom/core/interrupt.h>
+#include <loom/core/timer.h>
+#include <loom/inverse/invert.h>
+#include <loom/io/capture_file.h>
+#include <loom/io/fit_json.h>
+#include <loom/io/image_file.h>
+#include <loom/io/patch_files.h>
+#include <loom/io/scene_build.h>
+#include <loom/io/scene_xml.h>
+#include <loom/render/path_tracer.h>
+#include <loom/yarn/relax.h>
+
+#include "commands.h"
+
+namespace loom::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct PredictArgs {
+    std::string capture, out = "out/predict", pattern = "plain", synthesize;
+    int spp = 64, res = 256;
+};
+
+fs::path scenes_dir() {
+    return fs::path(LOOM_SOURCE_DIR) / "scenes";
+}
+
+/// \brief A synthetic capture of a 2-ply thread of the thread BCSDF in \p truth_file,
+/// dyed: four views around it under a point light and a dim sky, rendered with the path
+/// tracer (all bounces, so the inversion's direct-lighting model is not the generator).
+void synthesize(const fs::path& dir) {
+    fiber::ThreadParams<double, 3> truth =
+        io::read_thread_file(scenes_dir() / "thread_sim3d.json");
+    truth.sigma_a = Spectrum<double, 3>(0.15, 0.6, 1.4);
+    inverse::StraightThread t;
+    t.start = {-1.5, 0, 0};
+    t.end = {1.5, 0, 0};
+    t.thread_radius = 0.12;
+    t.pitch = 0.5;
+    inverse::Capture c;
+    c.thread = inverse::straight_thread_curves(t);
+    c.thread_radius = t.thread_radius;
+    render::Scene s;
+    s.materials.push_back(render::FiberMaterial{
+        fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(truth))});
+    s.shapes.push_back({c.thread, 0, RGB(0)});
+    s.spp = 256;
+    s.max_depth = 8;
+    const char* names[] = {"front", "left", "right", "below"};
+    const double azimuth[] = {0, -0.6, 0.6, 2.4};
+    for (int k = 0; k < 4; ++k) {
+        inverse::Photo p;
+        p.name = names[k];
+        const Eigen::Vector3d origin(0, 2.5 * std::sin(azimuth[k]),
+                                     2.5 * std::cos(azimuth[k]));
+        p.camera.to_world =
+            io::look_at(origin, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0));
+        p.camera.fov_deg = 14;
+        p.camera.width = p.camera.height = 128;
+        p.lights = {render::PointLight{{1.5f, 2.0f, 2.5f}, RGB(8)},
+                    render::ConstantLight{RGB(0.03f)}};
+        s.camera = p.camera;
+        s.lights = p.lights;
+        p.image = render::render(s, {.seed = std::uint64_t(k), .progress = false}).image;
+        c.photos.push_back(std::move(p));
+    }
+    io::write_capture_file(dir / "capture.json", c, t);
+    write_file_atomic(
+        dir / "truth.json",
+        io::thread_to_json(truth, {{"note", "the thread the photos show"}}).dump(2)
+            + "\n");
+    spdlog::info("wrote a synthetic capture of 4 photos to {}",
+                 (dir / "capture.json").string());
+}
+
+void run(const PredictArgs& a) {
+    if (!a.synthesize.empty()) return synthesize(a.synthesize);
+    require(a.spp >= 1 && a.spp <= 65536 && a.res >= 16 && a.res <= 4096,
+            "--spp must be in [1, 65536] and --res in [16, 4096]", "command line");
+    const fs::path capture_path = a.capture.empty()
+                                      ? scenes_dir() / "capture" / "capture.json"
+                                      : fs::path(a.capture);
+    const fs::path out(a.out);
+    fs::create_directories(out);
+    Timer total;
+    nlohmann::ordered_json report = {{"capture", capture_path.string()},
+                                     {"pattern", a.pattern}};
+
+    // 1. Invert the thread from its photos.
+    const inverse::Capture capture = io::read_capture_file(capture_path);
+    inverse::InvertOptions options;
+    InterruptGuard interrupt;
+    options.stop = &interrupt.flag();
+    options.progress = [](int stage, int it, double loss,
+                          const fiber::ThreadParams<double, 3>&) {
+        if (it % 50 == 0)
+            spdlog::info("invert: stage {} iteration {}: loss {:.5g}", stage + 1, it,
+                         loss);
+    };
+    Timer timer;
+    const inverse::InvertResult r = inverse::invert(capture, options);
+    if (!r.complete) throw Interrupted{};
+    const fs::path thread_file = out / "thread.json";
+    write_file_atomic(
+        thread_file, io::thread_to_json(
+                         r.params, {{"capture", capture_path.string()}, {"loss", r.loss}})
+                             .dump(2)
+                         + "\n");
+    report["inversion"] = {
+        {"loss", r.loss}, {"iterations", r.iterations}, {"seconds", timer.seconds()}};
+    spdlog::info("inverted in {:.1f} s (loss {:.4g}): {}", timer.seconds(), r.loss,
+                 thread_file.string());
+
+    // 2. Weave the fabric.
+    timer.restart();
+    const yarn::WeaveDraft full = yarn::builtin_draft(a.pattern);
+    const yarn::WeaveDraft draft = yarn::crop(full, yarn::minimal_repeat(full));
+    yarn::PatchLayout layout;
+    layout.flatness = 0.6;
+    yarn::Patch patch = yarn::initial_patch(draft, layout);
+    const yarn::RelaxReport relaxed = yarn::relax(patch, yarn::RelaxParams{});
+    const std::vector<yarn::PliedYarn> plies = yarn::ply_patch(patch, yarn::PlyLayout{});
+    const fs::path patch_file = out / "patch.json";
+    write_file_atomic(
+        patch_file,
+        io::patch_to_json(patch, plies, relaxed, {{"pattern", a.pattern}}).dump() + "\n");
+    report["weave"] = {{"patch", patch_file.string()}, {"seconds", timer.seconds()}};
+
+    // 3. Render it on a cylinder (scenes/fabric_cylinder.xml: radius 30, height 80).
+    timer.restart();
+    const double circumference = 2 * Pi * 30, height = 80;
+    const std::string sigma = fmt::format("{}, {}, {}", r.params.sigma_a[0],
+                                          r.params.sigma_a[1], r.params.sigma_a[2]);
+    const io::SceneDefines defines = {
+        {"patch", fs::absolute(patch_file).string()},
+        {"thread", fs::absolute(thread_file).string()},
+        {"patch_u", fmt::format("{}", patch.lattice_a.x() / circumference)},
+        {"patch_v", fmt::format("{}", patch.lattice_b.y() / height)},
+        {"warp_sigma", sigma},
+        {"weft_sigma", sigma},
+        {"spp", std::to_string(a.spp)},
+        {"res", std::to_string(a.res)}};
+    const render::Scene scene =
+        io::load_scene(scenes_dir() / "fabric_cylinder.xml", defines);
+    const render::RenderResult img =
+        render::render(scene, {.seed = 1, .stop = &interrupt.flag()});
+    io::write_image(out / "cloth.exr", img.image);
+    io::write_image(out / "cloth.png", img.image);
+    if (img.tiles_done < img.tiles) throw Interrupted{};
+    report["render"] = {{"image", (out / "cloth.exr").string()},
+                        {"spp", a.spp},
+                        {"seconds", timer.seconds()}};
+    report["thread"] = io::thread_to_json(r.params, {});
+    report["seconds"] = total.seconds();
+    write_file_atomic(out / "report.json", report.dump(2) + "\n");
+    spdlog::info("predicted {} in {:.1f} s: {}", a.pattern, total.seconds(),
+                 (out / "cloth.png").string());
+}
+
+}  // namespace
+
+void add_predict_command(CLI::App& app) {
+    auto a = std::make_shared<PredictArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "predict",
+        "Thread photographs -> thread BCSDF -> a woven fabric's predicted look");
+    cmd->add_option("capture", a->capture,
+                    "Capture (loom.capture/1); default: scenes/capture/capture.json");
+    cmd->add_option("--out", a->out, "Output directory")->capture_default_str();
+    cmd->add_option("--pattern", a->pattern, "Weave: plain, twill:2/1, satin:5, ...")
+        ->capture_default_str();
+    cmd->add_option("--spp", a->spp, "Samples per pixel of the fabric render")
+        ->capture_default_str();
+    cmd->add_option("--res", a->res, "Fabric render size in pixels")
+        ->capture_default_str();
+    cmd->add_option(
+        "--synthesize", a->synthesize,
+        "Instead: write a synthetic capture (4 rendered photos) into this directory");
+    cmd->callback([a] { run(*a); });
+}
+
+}  // namespace loom::app

@@ -1,0 +1,54 @@
+// loom invert and loom predict on the shipped synthetic capture: outputs and errors.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <loom/io/fit_json.h>
+#include <loom/io/image_file.h>
+
+#include "support/cli_run.h"
+
+namespace {
+
+using loom::test::expect_one_line_error;
+using loom::test::run_loom;
+
+const std::string k_capture =
+    std::string(LOOM_SOURCE_DIR) + "/scenes/capture/capture.json";
+
+class InvertCli : public testing::Test {
+protected:
+    void SetUp() override {
+        dir = std::filesystem::temp_directory_path()
+              / ("loom_cli_invert_" + std::to_string(::getpid()));
+        std::filesystem::create_directories(dir);
+    }
+    void TearDown() override { std::filesystem::remove_all(dir); }
+    std::filesystem::path dir;
+};
+
+TEST_F(InvertCli, WritesAValidThreadFileWithItsLoss) {
+    const std::string out = (dir / "thread.json").string();
+    const auto r = run_loom("invert " + k_capture + " --iterations 8 -q --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const loom::fiber::ThreadParams<double, 3> t = loom::io::read_thread_file(out);
+    std::ifstream in(out);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NE(text.find("\"loss\""), std::string::npos);
+    EXPECT_GT(t.scale.lambda[0], 0);
+}
+
+TEST_F(InvertCli, BadCapturesGiveOneLine) {
+    std::ofstream(dir / "bad.json") << R"({"schema": "loom.capture/1", "photos": []})";
+    expect_one_line_error(run_loom("invert " + (dir / "bad.json").string() + " -q"),
+                          "bad.json");
+    expect_one_line_error(run_loom("invert /no/such/capture.json -q"),
+                          "/no/such/capture.json");
+    expect_one_line_error(run_loom("invert " + k_capture + " --iterations -3 -q"),
+                          "iterations");
+}
+
+}  // namespace

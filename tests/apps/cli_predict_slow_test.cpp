@@ -1,0 +1,28 @@
+// loom predict end to end (slow label: it inverts the shipped capture in full).
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <loom/io/fit_json.h>
+#include <loom/io/image_file.h>
+
+#include "support/cli_run.h"
+
+TEST(PredictCli, InvertsWeavesAndRendersTheDefaultCapture) {
+    const auto dir = std::filesystem::temp_directory_path()
+                     / ("loom_cli_predict_" + std::to_string(::getpid()));
+    const auto r =
+        loom::test::run_loom("predict --out " + dir.string() + " --spp 4 --res 32 -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const loom::render::Image img = loom::io::read_image(dir / "cloth.exr");
+    EXPECT_EQ(img.width, 32);
+    double mean = 0;
+    for (const auto& p : img.pixels) mean += (p[0] + p[1] + p[2]) / 3;
+    EXPECT_GT(mean / double(img.pixels.size()), 0.01);  // the cloth is lit
+    EXPECT_NO_THROW(loom::io::read_thread_file(dir / "thread.json"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "report.json"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "patch.json"));
+    std::filesystem::remove_all(dir);
+}
