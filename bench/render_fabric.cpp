@@ -15,6 +15,7 @@
 
 #include <loom/core/parallel.h>
 #include <loom/core/timer.h>
+#include <loom/render/camera.h>
 #include <loom/render/path_tracer.h>
 #include <loom/yarn/relax.h>
 
@@ -76,14 +77,8 @@ int main(int argc, char** argv) {
     }
     // From 45 degrees above, the cloth filling the view.
     const Eigen::Vector3d target(w / 2, h / 2, 0);
-    const Eigen::Vector3d origin = target + Eigen::Vector3d(0, -0.6 * w, 0.6 * w);
-    const Eigen::Vector3d dir = (target - origin).normalized(), up(0, 0, 1);
-    const Eigen::Vector3d left = up.cross(dir).normalized();
-    s.camera.to_world.setIdentity();
-    s.camera.to_world.block<3, 1>(0, 0) = left;
-    s.camera.to_world.block<3, 1>(0, 1) = dir.cross(left);
-    s.camera.to_world.block<3, 1>(0, 2) = dir;
-    s.camera.to_world.block<3, 1>(0, 3) = origin;
+    s.camera.to_world =
+        look_at(target + Eigen::Vector3d(0, -0.6 * w, 0.6 * w), target, {0, 0, 1});
     s.camera.fov_deg = 40;
     s.camera.width = s.camera.height = 128;
     s.spp = spp;

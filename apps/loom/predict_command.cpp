@@ -21,6 +21,7 @@
 #include <loom/io/patch_files.h>
 #include <loom/io/scene_build.h>
 #include <loom/io/scene_xml.h>
+#include <loom/render/camera.h>
 #include <loom/render/path_tracer.h>
 #include <loom/yarn/relax.h>
 
@@ -70,7 +71,7 @@ void synthesize(const fs::path& dir) {
         const Eigen::Vector3d origin(0, 2.5 * std::sin(azimuth[k]),
                                      2.5 * std::cos(azimuth[k]));
         p.camera.to_world =
-            io::look_at(origin, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0));
+            render::look_at(origin, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0));
         p.camera.fov_deg = 14;
         p.camera.width = p.camera.height = 128;
         p.lights = {render::PointLight{{1.5f, 2.0f, 2.5f}, RGB(8)},

@@ -6,6 +6,7 @@
 #include <loom/core/error.h>
 #include <loom/inverse/invert.h>
 #include <loom/inverse/replay.h>
+#include <loom/render/camera.h>
 
 namespace loom::inverse {
 namespace {
@@ -29,14 +30,8 @@ Capture synthetic_capture(const fiber::ThreadParams<double, 3>& truth, int size,
         p.name = k == 0 ? "front" : "side";
         const double a = k == 0 ? 0.0 : 0.9;  // camera azimuth about the thread
         const Eigen::Vector3d origin(0, 3 * std::sin(a), 3 * std::cos(a));
-        const Eigen::Vector3d dir = -origin.normalized(),
-                              up(0, std::cos(a), -std::sin(a));
-        const Eigen::Vector3d left = up.cross(dir).normalized();
-        p.camera.to_world.setIdentity();
-        p.camera.to_world.block<3, 1>(0, 0) = left;
-        p.camera.to_world.block<3, 1>(0, 1) = dir.cross(left);
-        p.camera.to_world.block<3, 1>(0, 2) = dir;
-        p.camera.to_world.block<3, 1>(0, 3) = origin;
+        p.camera.to_world = render::look_at(origin, Eigen::Vector3d::Zero(),
+                                            {0, std::cos(a), -std::sin(a)});
         p.camera.fov_deg = 20;
         p.camera.width = p.camera.height = size;
         p.camera.filter = render::PixelFilter::Box;

@@ -24,6 +24,7 @@
 #include <loom/io/capture_file.h>
 #include <loom/io/image_file.h>
 #include <loom/io/scene_xml.h>
+#include <loom/render/camera.h>
 #include <loom/render/emitters.h>
 
 #include "support/temp_dir.h"
@@ -128,7 +129,7 @@ inverse::Capture test_capture() {
     front.mask = grey_image(5, 4, 0);
     (*front.mask)(1, 2) = Pixel(1);
     (*front.mask)(4, 0) = Pixel(1);
-    front.camera.to_world = look_at({3, -2, 10}, {0, 0.5, 0}, {0, 1, 0});
+    front.camera.to_world = render::look_at({3, -2, 10}, {0, 0.5, 0}, {0, 1, 0});
     front.camera.fov_deg = 20.5;
     front.camera.width = 5;
     front.camera.height = 4;

@@ -6,6 +6,7 @@
 #include <loom/core/error.h>
 #include <loom/core/rng.h>
 #include <loom/math/sampling.h>
+#include <loom/render/camera.h>
 #include <loom/render/path_tracer.h>
 #include <loom/yarn/relax.h>
 
@@ -91,15 +92,7 @@ TriangleMesh cloth(const FabricDesc& f, int n) {
 CameraDesc oblique_camera(const FabricDesc& f, int n, int size) {
     CameraDesc c;
     const Eigen::Vector3d target(n * f.ax / 2, n * f.by / 2, 0);
-    const Eigen::Vector3d origin = target + Eigen::Vector3d(0, -20, 20);
-    const Eigen::Vector3d dir = (target - origin).normalized();
-    const Eigen::Vector3d up(0, 0, 1);
-    const Eigen::Vector3d left = up.cross(dir).normalized();
-    c.to_world.setIdentity();
-    c.to_world.block<3, 1>(0, 0) = left;
-    c.to_world.block<3, 1>(0, 1) = dir.cross(left);
-    c.to_world.block<3, 1>(0, 2) = dir;
-    c.to_world.block<3, 1>(0, 3) = origin;
+    c.to_world = look_at(target + Eigen::Vector3d(0, -20, 20), target, {0, 0, 1});
     c.fov_deg = 40;
     c.width = c.height = size;
     c.filter = PixelFilter::Box;

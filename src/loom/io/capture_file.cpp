@@ -24,6 +24,7 @@
 #include <loom/io/image_file.h>
 #include <loom/io/json_read.h>
 #include <loom/io/scene_xml.h>
+#include <loom/render/camera.h>
 
 namespace loom::io {
 
@@ -301,7 +302,7 @@ render::CameraDesc read_camera(const Node& n, const render::Image& image) {
         const Eigen::Vector3d origin = triple(n["origin"]), target = triple(n["target"]);
         const Eigen::Vector3d up =
             n.has("up") ? triple(n["up"]) : Eigen::Vector3d::Zero();
-        c.to_world = rethrow_at(n, [&] { return look_at(origin, target, up); });
+        c.to_world = rethrow_at(n, [&] { return render::look_at(origin, target, up); });
         return c;
     }
     if (n.has("origin") || n.has("target") || n.has("up"))
@@ -331,7 +332,7 @@ render::Shape read_area_light(const Node& n) {
         n.has("up") ? nonzero_vector(n["up"]) : Eigen::Vector3d::Zero();
     if (n.has("up") && up.normalized().cross(normal.normalized()).norm() <= 1e-9)
         n["up"].fail("expected a vector not parallel to normal");
-    const Eigen::Matrix4d frame = look_at(Eigen::Vector3d::Zero(), normal, up);
+    const Eigen::Matrix4d frame = render::look_at(Eigen::Vector3d::Zero(), normal, up);
     render::TriangleMesh mesh;
     for (const auto& [x, y] : k_corners)
         mesh.positions.push_back(to_point(center + frame.block<3, 1>(0, 0) * (x * half_w)

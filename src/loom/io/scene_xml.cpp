@@ -15,6 +15,7 @@
 
 #include <loom/core/error.h>
 #include <loom/io/scene_xml.h>
+#include <loom/render/camera.h>
 
 namespace loom::io {
 
@@ -494,38 +495,7 @@ Matrix4 matrix(const Element& e) {
     return m;
 }
 
-/// A unit vector perpendicular to the unit vector \p d: the first of the orthonormal
-/// basis of Duff et al. 2017, "Building an Orthonormal Basis, Revisited" (Mitsuba's
-/// coordinate_system), so that a lookat without up matches Mitsuba's.
-Eigen::Vector3d perpendicular(const Eigen::Vector3d& d) {
-    double sign = std::copysign(1.0, d.z());
-    double a = -1 / (sign + d.z());
-    double b = d.x() * d.y() * a;
-    return {1 + sign * d.x() * d.x() * a, sign * b, -sign * d.x()};
-}
-
-}  // namespace
-
-Matrix4 look_at(const Eigen::Vector3d& origin, const Eigen::Vector3d& target,
-                Eigen::Vector3d up) {
-    Eigen::Vector3d dir = target - origin;
-    if (dir.squaredNorm() == 0) throw Error("origin and target are the same point");
-    dir.normalize();
-    if (up.squaredNorm() == 0) up = perpendicular(dir);
-    Eigen::Vector3d left = up.cross(dir);
-    if (left.norm() <= 1e-9 * up.norm()) throw Error("up is parallel to the view");
-    left.normalize();
-    Matrix4 m = Matrix4::Identity();
-    m.block<3, 1>(0, 0) = left;
-    m.block<3, 1>(0, 1) = dir.cross(left);
-    m.block<3, 1>(0, 2) = dir;
-    m.block<3, 1>(0, 3) = origin;
-    return m;
-}
-
-namespace {
-
-/// `<lookat origin target [up]>`: io::look_at, its errors at the tag.
+/// `<lookat origin target [up]>`: render::look_at, its errors at the tag.
 Matrix4 lookat_operation(const Element& e) {
     e.allow({"origin", "target", "up"});
     const Eigen::Vector3d origin = parse_triple(e, "origin");
@@ -533,7 +503,7 @@ Matrix4 lookat_operation(const Element& e) {
     const Eigen::Vector3d up =
         e.has("up") ? parse_triple(e, "up") : Eigen::Vector3d::Zero();
     try {
-        return look_at(origin, target, up);
+        return render::look_at(origin, target, up);
     } catch (const Error& err) {
         e.fail("<lookat> " + err.message());
     }

@@ -37,14 +37,6 @@ struct SourceLocation {
 /// M * (p, 1). Mitsuba's `to_world` convention.
 using Matrix4 = Eigen::Matrix4d;
 
-/// \brief Mitsuba's Transform4f::look_at, as `<lookat>` (see parse_scene_file): with d =
-/// normalize(target - origin), left = normalize(cross(up, d)) and u = cross(d, left), the
-/// columns [left, u, d, origin]. A zero \p up is chosen perpendicular to d as Mitsuba
-/// does. Throws Error (without a place; callers add theirs) when origin equals target
-/// or up is parallel to the view.
-Matrix4 look_at(const Eigen::Vector3d& origin, const Eigen::Vector3d& target,
-                Eigen::Vector3d up);
-
 /// \brief One typed property tag (`<float name="fov" value="30"/>`).
 ///
 /// The alternatives are, in order, the tags float, integer, boolean, string, rgb (also

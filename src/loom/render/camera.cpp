@@ -1,3 +1,4 @@
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include <loom/core/error.h>
@@ -27,6 +28,27 @@ void Camera::generate(Point2f film, Point3f* origin, Vec3f* direction) const {
     const Eigen::Vector3f d = (m_rotation * local).normalized();
     *origin = {m_origin.x(), m_origin.y(), m_origin.z()};
     *direction = {d.x(), d.y(), d.z()};
+}
+
+Eigen::Matrix4d look_at(const Eigen::Vector3d& origin, const Eigen::Vector3d& target,
+                        Eigen::Vector3d up) {
+    Eigen::Vector3d dir = target - origin;
+    if (dir.squaredNorm() == 0) throw Error("origin and target are the same point");
+    dir.normalize();
+    if (up.squaredNorm() == 0) {
+        const double sign = std::copysign(1.0, dir.z()), a = -1 / (sign + dir.z());
+        up = {1 + sign * dir.x() * dir.x() * a, sign * dir.x() * dir.y() * a,
+              -sign * dir.x()};
+    }
+    Eigen::Vector3d left = up.cross(dir);
+    if (left.norm() <= 1e-9 * up.norm()) throw Error("up is parallel to the view");
+    left.normalize();
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.block<3, 1>(0, 0) = left;
+    m.block<3, 1>(0, 1) = dir.cross(left);
+    m.block<3, 1>(0, 2) = dir;
+    m.block<3, 1>(0, 3) = origin;
+    return m;
 }
 
 Point2f sample_pixel_filter(PixelFilter filter, Rng& rng) {

@@ -22,6 +22,15 @@ private:
     float m_tan_x, m_tan_y, m_width, m_height;
 };
 
+/// \brief Mitsuba's Transform4f::look_at: with d = normalize(target - origin),
+/// left = normalize(cross(up, d)) and u = cross(d, left), the columns [left, u, d,
+/// origin] (the camera looks along +z, image left is +x). A zero \p up is chosen
+/// perpendicular to d as Mitsuba does (the first vector of Duff et al. 2017's basis).
+/// Throws Error (without a place; callers add theirs) when origin equals target or up is
+/// parallel to the view.
+Eigen::Matrix4d look_at(const Eigen::Vector3d& origin, const Eigen::Vector3d& target,
+                        Eigen::Vector3d up);
+
 /// \brief An offset in pixels from a pixel's corner for one sample, drawn from \p filter
 /// (filter importance sampling: every sample has weight 1 and lands in its own pixel's
 /// estimate, so tiles are independent). Box: uniform in the pixel; gaussian: the pixel
