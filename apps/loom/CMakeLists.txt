@@ -4,6 +4,7 @@ add_executable(loom
     fit_command.cpp
     furnace_command.cpp
     invert_command.cpp
+    inversion_outputs.cpp  inversion_outputs.h
     json_output.cpp  json_output.h
     main.cpp
     plotting.cpp   plotting.h

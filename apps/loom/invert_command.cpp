@@ -15,13 +15,14 @@
 #include <loom/io/fit_json.h>
 
 #include "commands.h"
+#include "inversion_outputs.h"
 
 namespace loom::app {
 
 namespace {
 
 struct InvertArgs {
-    std::string capture, out = "thread.json";
+    std::string capture, out = "thread.json", sheets, loss_plot;
     int iterations = 0;  ///< 0: the default stages
     std::int64_t seed = 0;
 };
@@ -64,6 +65,15 @@ void run(const InvertArgs& a) {
     write_file_atomic(a.out, io::thread_to_json(r.params, source).dump(2) + "\n");
     spdlog::info("loss {:.5g} after {} iterations ({:.1f} s): {}", r.loss, r.iterations,
                  timer.seconds(), describe(r.params));
+    if (!a.sheets.empty()) {
+        const std::vector<double> errors =
+            write_inversion_sheets(capture, r.params, a.sheets);
+        for (std::size_t k = 0; k < errors.size(); ++k)
+            spdlog::info("photo {}: relative RMS error {:.2f} % ({}/{}_sheet.png)",
+                         capture.photos[k].name, 100 * errors[k], a.sheets,
+                         capture.photos[k].name);
+    }
+    if (!a.loss_plot.empty() && !r.losses.empty()) write_loss_plot(r.losses, a.loss_plot);
     if (!r.complete) {
         spdlog::warn("interrupted: wrote the best parameters so far to {}", a.out);
         throw Interrupted{};
@@ -84,6 +94,9 @@ void add_invert_command(CLI::App& app) {
                     "Adam iterations per coarse-to-fine stage (default: 150, 100, 60)");
     cmd->add_option("--seed", a->seed, "Seed of the replayed sampling")
         ->capture_default_str();
+    cmd->add_option("--sheets", a->sheets,
+                    "Write photo | render | difference sheets (PNG) into this directory");
+    cmd->add_option("--loss-plot", a->loss_plot, "Write the loss curve (PNG) here");
     cmd->callback([a] { run(*a); });
 }
 

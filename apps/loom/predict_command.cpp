@@ -26,6 +26,7 @@
 #include <loom/yarn/relax.h>
 
 #include "commands.h"
+#include "inversion_outputs.h"
 
 namespace loom::app {
 
@@ -123,10 +124,17 @@ void run(const PredictArgs& a) {
                          r.params, {{"capture", capture_path.string()}, {"loss", r.loss}})
                              .dump(2)
                          + "\n");
-    report["inversion"] = {
-        {"loss", r.loss}, {"iterations", r.iterations}, {"seconds", timer.seconds()}};
-    spdlog::info("inverted in {:.1f} s (loss {:.4g}): {}", timer.seconds(), r.loss,
-                 thread_file.string());
+    const double invert_seconds = timer.seconds();
+    const std::vector<double> errors =
+        write_inversion_sheets(capture, r.params, out / "sheets");
+    write_loss_plot(r.losses, out / "loss.png");
+    report["inversion"] = {{"loss", r.loss},
+                           {"iterations", r.iterations},
+                           {"seconds", invert_seconds},
+                           {"relative_rms_error_per_photo", errors}};
+    spdlog::info(
+        "inverted in {:.1f} s (loss {:.4g}): {}; photo | render | difference in {}",
+        invert_seconds, r.loss, thread_file.string(), (out / "sheets").string());
 
     // 2. Weave the fabric.
     timer.restart();

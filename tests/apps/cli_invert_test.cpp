@@ -32,8 +32,14 @@ protected:
 
 TEST_F(InvertCli, WritesAValidThreadFileWithItsLoss) {
     const std::string out = (dir / "thread.json").string();
-    const auto r = run_loom("invert " + k_capture + " --iterations 8 -q --out " + out);
+    const auto r = run_loom("invert " + k_capture + " --iterations 8 -q --out " + out
+                            + " --sheets " + (dir / "sheets").string());
     ASSERT_EQ(r.exit_code, 0) << r.err;
+    // One photo | render | difference sheet per photo, three photos wide.
+    const loom::render::Image sheet =
+        loom::io::read_image(dir / "sheets" / "front_sheet.png");
+    EXPECT_EQ(sheet.width, 3 * 128);
+    EXPECT_EQ(sheet.height, 128);
     const loom::fiber::ThreadParams<double, 3> t = loom::io::read_thread_file(out);
     std::ifstream in(out);
     const std::string text((std::istreambuf_iterator<char>(in)), {});
