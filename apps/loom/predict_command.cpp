@@ -36,7 +36,7 @@ namespace fs = std::filesystem;
 
 struct PredictArgs {
     std::string capture, out = "out/predict", pattern = "plain", synthesize;
-    int spp = 64, res = 256;
+    int spp = 64, res = 256, photo_size = 128;
 };
 
 fs::path scenes_dir() {
@@ -46,7 +46,7 @@ fs::path scenes_dir() {
 /// \brief A synthetic capture of a 2-ply thread of the thread BCSDF in \p truth_file,
 /// dyed: four views around it under a point light and a dim sky, rendered with the path
 /// tracer (all bounces, so the inversion's direct-lighting model is not the generator).
-void synthesize(const fs::path& dir) {
+void synthesize(const fs::path& dir, int size) {
     fiber::ThreadParams<double, 3> truth =
         io::read_thread_file(scenes_dir() / "thread_sim3d.json");
     truth.sigma_a = Spectrum<double, 3>(0.15, 0.6, 1.4);
@@ -74,7 +74,7 @@ void synthesize(const fs::path& dir) {
         p.camera.to_world =
             render::look_at(origin, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0));
         p.camera.fov_deg = 14;
-        p.camera.width = p.camera.height = 128;
+        p.camera.width = p.camera.height = size;
         p.lights = {render::PointLight{{1.5f, 2.0f, 2.5f}, RGB(8)},
                     render::ConstantLight{RGB(0.03f)}};
         s.camera = p.camera;
@@ -92,7 +92,11 @@ void synthesize(const fs::path& dir) {
 }
 
 void run(const PredictArgs& a) {
-    if (!a.synthesize.empty()) return synthesize(a.synthesize);
+    if (!a.synthesize.empty()) {
+        require(a.photo_size >= 16 && a.photo_size <= 2048,
+                "--photo-size must be in [16, 2048]", "command line");
+        return synthesize(a.synthesize, a.photo_size);
+    }
     require(a.spp >= 1 && a.spp <= 65536 && a.res >= 16 && a.res <= 4096,
             "--spp must be in [1, 65536] and --res in [16, 4096]", "command line");
     const fs::path capture_path = a.capture.empty()
@@ -201,6 +205,8 @@ void add_predict_command(CLI::App& app) {
     cmd->add_option(
         "--synthesize", a->synthesize,
         "Instead: write a synthetic capture (4 rendered photos) into this directory");
+    cmd->add_option("--photo-size", a->photo_size, "With --synthesize: the photos' size")
+        ->capture_default_str();
     cmd->callback([a] { run(*a); });
 }
 
