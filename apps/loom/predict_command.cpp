@@ -37,16 +37,19 @@ namespace fs = std::filesystem;
 struct PredictArgs {
     std::string capture, out = "out/predict", pattern = "plain", synthesize;
     int spp = 64, res = 256, photo_size = 128;
+    bool chiang = false;
 };
 
 fs::path scenes_dir() {
     return fs::path(LOOM_SOURCE_DIR) / "scenes";
 }
 
-/// \brief A synthetic capture of a 2-ply thread of the thread BCSDF in \p truth_file,
-/// dyed: four views around it under a point light and a dim sky, rendered with the path
-/// tracer (all bounces, so the inversion's direct-lighting model is not the generator).
-void synthesize(const fs::path& dir, int size) {
+/// \brief A synthetic capture of a 2-ply thread: four views around it under a point
+/// light and a dim sky, rendered with the path tracer (all bounces, so the inversion's
+/// direct-lighting model is not the generator). Its plies scatter by the thread BCSDF of
+/// scenes/thread_sim3d.json, dyed, or with \p chiang by Chiang's fiber model (the check
+/// that a thread BCSDF inverted from photos of Chiang fibers reproduces them).
+void synthesize(const fs::path& dir, int size, bool chiang) {
     fiber::ThreadParams<double, 3> truth =
         io::read_thread_file(scenes_dir() / "thread_sim3d.json");
     truth.sigma_a = Spectrum<double, 3>(0.15, 0.6, 1.4);
@@ -59,8 +62,12 @@ void synthesize(const fs::path& dir, int size) {
     c.thread = inverse::straight_thread_curves(t);
     c.thread_radius = t.thread_radius;
     render::Scene s;
-    s.materials.push_back(render::FiberMaterial{
-        fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(truth))});
+    fiber::ChiangParams<Float, 3> fiber_params;
+    fiber_params.sigma_a = RGB(0.2f, 0.5f, 1.0f);
+    s.materials.push_back(
+        chiang ? render::FiberMaterial{fiber::ChiangBcsdf<Float, 3>(fiber_params)}
+               : render::FiberMaterial{
+                   fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(truth))});
     s.shapes.push_back({c.thread, 0, RGB(0)});
     s.spp = 256;
     s.max_depth = 8;
@@ -83,10 +90,11 @@ void synthesize(const fs::path& dir, int size) {
         c.photos.push_back(std::move(p));
     }
     io::write_capture_file(dir / "capture.json", c, t);
-    write_file_atomic(
-        dir / "truth.json",
-        io::thread_to_json(truth, {{"note", "the thread the photos show"}}).dump(2)
-            + "\n");
+    if (!chiang)  // a thread BCSDF: the parameters an inversion should find
+        write_file_atomic(
+            dir / "truth.json",
+            io::thread_to_json(truth, {{"note", "the thread the photos show"}}).dump(2)
+                + "\n");
     spdlog::info("wrote a synthetic capture of 4 photos to {}",
                  (dir / "capture.json").string());
 }
@@ -95,7 +103,7 @@ void run(const PredictArgs& a) {
     if (!a.synthesize.empty()) {
         require(a.photo_size >= 16 && a.photo_size <= 2048,
                 "--photo-size must be in [16, 2048]", "command line");
-        return synthesize(a.synthesize, a.photo_size);
+        return synthesize(a.synthesize, a.photo_size, a.chiang);
     }
     require(a.spp >= 1 && a.spp <= 65536 && a.res >= 16 && a.res <= 4096,
             "--spp must be in [1, 65536] and --res in [16, 4096]", "command line");
@@ -207,6 +215,9 @@ void add_predict_command(CLI::App& app) {
         "Instead: write a synthetic capture (4 rendered photos) into this directory");
     cmd->add_option("--photo-size", a->photo_size, "With --synthesize: the photos' size")
         ->capture_default_str();
+    cmd->add_flag(
+        "--chiang", a->chiang,
+        "With --synthesize: plies of Chiang fibers instead of the thread BCSDF");
     cmd->callback([a] { run(*a); });
 }
 

@@ -1,4 +1,4 @@
-// loom predict end to end (slow label: it inverts the shipped capture in full).
+// loom predict end to end (slow label: full inversions).
 
 #include <filesystem>
 #include <string>
@@ -24,5 +24,23 @@ TEST(PredictCli, InvertsWeavesAndRendersTheDefaultCapture) {
     EXPECT_NO_THROW(loom::io::read_thread_file(dir / "thread.json"));
     EXPECT_TRUE(std::filesystem::exists(dir / "report.json"));
     EXPECT_TRUE(std::filesystem::exists(dir / "patch.json"));
+    std::filesystem::remove_all(dir);
+}
+
+// A synthetic capture of Chiang fibers (--synthesize --chiang), then a prediction from it
+// as from a user's capture.
+TEST(PredictCli, SynthesizesAChiangCaptureAndPredictsFromIt) {
+    const auto dir = std::filesystem::temp_directory_path()
+                     / ("loom_cli_chiang_" + std::to_string(::getpid()));
+    auto r = loom::test::run_loom("predict --synthesize " + (dir / "capture").string()
+                                  + " --chiang --photo-size 32 -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "capture" / "truth.json"));
+    r = loom::test::run_loom("predict " + (dir / "capture" / "capture.json").string()
+                             + " --pattern twill:2/1 --out " + (dir / "out").string()
+                             + " --spp 2 --res 16 -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(loom::io::read_image(dir / "out" / "sheets" / "front_sheet.png").width,
+              3 * 32);
     std::filesystem::remove_all(dir);
 }
