@@ -1,4 +1,3 @@
-#include <Eigen/Geometry>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -6,41 +5,18 @@
 #include <loom/core/error.h>
 #include <loom/inverse/invert.h>
 #include <loom/inverse/replay.h>
-#include <loom/render/camera.h>
+
+#include "support/thread_capture.h"
 
 namespace loom::inverse {
 namespace {
 
-/// A 2-ply thread along x, photographed from two sides under a point light, a
-/// directional light and a dim sky; images rendered by replay from \p truth at \p spp
+/// test::thread_capture's two views, images rendered by replay from \p truth at \p spp
 /// samples, photo k from stream seed + 977 k: with seed 0 the very sampling a one-stage
 /// inversion of seed 0 replays, whose loss is then exactly 0 at the truth.
 Capture synthetic_capture(const fiber::ThreadParams<double, 3>& truth, int size, int spp,
                           std::uint64_t seed = 0) {
-    Capture c;
-    StraightThread t;
-    t.start = {-1.2, 0, 0};
-    t.end = {1.2, 0, 0};
-    t.thread_radius = 0.15;
-    t.pitch = 0.6;
-    c.thread = straight_thread_curves(t);
-    c.thread_radius = t.thread_radius;
-    for (int k = 0; k < 2; ++k) {
-        Photo p;
-        p.name = k == 0 ? "front" : "side";
-        const double a = k == 0 ? 0.0 : 0.9;  // camera azimuth about the thread
-        const Eigen::Vector3d origin(0, 3 * std::sin(a), 3 * std::cos(a));
-        p.camera.to_world = render::look_at(origin, Eigen::Vector3d::Zero(),
-                                            {0, std::cos(a), -std::sin(a)});
-        p.camera.fov_deg = 20;
-        p.camera.width = p.camera.height = size;
-        p.camera.filter = render::PixelFilter::Box;
-        p.lights.push_back(render::PointLight{{1, 2, 3}, RGB(6)});
-        p.lights.push_back(
-            render::DirectionalLight{normalize(Vec3f(-1, -0.5f, -1)), RGB(1)});
-        p.lights.push_back(render::ConstantLight{RGB(0.05f)});
-        c.photos.push_back(p);
-    }
+    Capture c = test::thread_capture(size, 2);
     for (std::size_t k = 0; k < c.photos.size(); ++k) {
         const ReplayImage r = record_photo(c, c.photos[k], spp, seed + 977 * k);
         const auto img = replay(r, fiber::ThreadBcsdf<double, 3>(truth));

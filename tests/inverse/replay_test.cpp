@@ -6,34 +6,14 @@
 #include <loom/math/autodiff.h>
 #include <loom/render/path_tracer.h>
 
+#include "support/thread_capture.h"
+
 namespace loom::inverse {
 namespace {
 
-/// A horizontal 2-ply thread seen from the front, lit by a point light, a directional
-/// light and a dim sky.
+/// The thread seen from the front (test::thread_capture's view 0).
 Capture test_capture(int size = 24) {
-    Capture c;
-    StraightThread t;
-    t.start = {-1.2, 0, 0};
-    t.end = {1.2, 0, 0};
-    t.thread_radius = 0.15;
-    t.pitch = 0.6;
-    c.thread = straight_thread_curves(t);
-    c.thread_radius = t.thread_radius;
-    Photo p;
-    p.name = "front";
-    p.camera.to_world.setIdentity();
-    p.camera.to_world(0, 0) = -1;  // at (0, 0, 3) looking down -z
-    p.camera.to_world(2, 2) = -1;
-    p.camera.to_world(2, 3) = 3;
-    p.camera.fov_deg = 20;
-    p.camera.width = p.camera.height = size;
-    p.camera.filter = render::PixelFilter::Box;
-    p.lights.push_back(render::PointLight{{1, 2, 3}, RGB(6)});
-    p.lights.push_back(render::DirectionalLight{normalize(Vec3f(-1, -0.5f, -1)), RGB(1)});
-    p.lights.push_back(render::ConstantLight{RGB(0.05f)});
-    c.photos.push_back(p);
-    return c;
+    return test::thread_capture(size, 1);
 }
 
 fiber::ThreadParams<double, 3> test_params() {

@@ -123,7 +123,14 @@ RGB PathTracer::radiance(Point3f o, Vec3f d, Rng& rng) const {
     Point3f prev_p = o;
     std::optional<MicroState> micro;
     const int max_depth = m_scene.max_depth < 0 ? 1 << 30 : m_scene.max_depth;
-    for (int depth = 1;; ++depth) {
+    int depth = 1;
+    // The MIS weight of emission reached by material sampling against light sampling
+    // (whose pdf \p light_pdf computes); 1 after a camera ray or a delta bounce.
+    auto emission_weight = [&](const auto& light_pdf) {
+        return depth == 1 || prev_pdf == 0 ? 1.0f
+                                           : power_heuristic(prev_pdf, light_pdf());
+    };
+    for (;; ++depth) {
         HitPoint v;
         const Material* material = nullptr;
         if (micro) {
@@ -151,13 +158,9 @@ RGB PathTracer::radiance(Point3f o, Vec3f d, Rng& rng) const {
             const std::optional<Hit> hit = m_accel.intersect(o, d, 0, float(Infinity));
             if (!hit) {
                 RGB le = m_emitters.environment(d);
-                if (!le.is_black()) {
-                    const float w =
-                        depth == 1 || prev_pdf == 0
-                            ? 1.0f
-                            : power_heuristic(prev_pdf, m_emitters.environment_pdf(d));
-                    l += beta * le * w;
-                }
+                if (!le.is_black())
+                    l += beta * le
+                         * emission_weight([&] { return m_emitters.environment_pdf(d); });
                 break;
             }
             const Shape& shape = m_scene.shapes[std::size_t(hit->shape)];
@@ -184,12 +187,9 @@ RGB PathTracer::radiance(Point3f o, Vec3f d, Rng& rng) const {
             }
             // Emission from the front side of an emitting mesh.
             if (shape.is_emitter() && dot(-d, v.front) > 0) {
-                const float w = depth == 1 || prev_pdf == 0
-                                    ? 1.0f
-                                    : power_heuristic(
-                                        prev_pdf, m_emitters.area_pdf(hit->shape, prev_p,
-                                                                      v.p, v.front));
-                l += beta * shape.emitted * w;
+                l += beta * shape.emitted * emission_weight([&] {
+                         return m_emitters.area_pdf(hit->shape, prev_p, v.p, v.front);
+                     });
             }
             material = &m_scene.materials[std::size_t(shape.material)];
         }
