@@ -11,6 +11,7 @@
 #include <loom/core/interrupt.h>
 #include <loom/core/timer.h>
 #include <loom/inverse/invert.h>
+#include <loom/inverse/replay.h>
 #include <loom/io/capture_file.h>
 #include <loom/io/fit_json.h>
 
@@ -24,16 +25,26 @@ namespace {
 struct InvertArgs {
     std::string capture, out = "thread.json", sheets, loss_plot;
     int iterations = 0;  ///< 0: the default stages
+    int scatterings = inverse::InvertOptions{}.vertices;
+    std::string scale = "constant";
     std::int64_t seed = 0;
 };
 
 std::string describe(const fiber::ThreadParams<double, 3>& t) {
+    const fiber::ScaleFactors<double>& f = t.scale;
+    const std::string scale =
+        f.form == fiber::ScaleForm::Constant
+            ? fmt::format("lambda ({:.3f}, {:.3f}, {:.3f})", f.lambda[0], f.lambda[1],
+                          f.lambda[2])
+            : fmt::format(
+                "r0 ({:.3f}, {:.3f}, {:.3f}) r1a {:.3f} r2 ({:.3f}, {:.3f}, "
+                "{:.3f})",
+                f.r0a, f.r0b, f.r0c, f.r1a, f.r2a, f.r2b, f.r2c);
     return fmt::format(
         "sigma_a ({:.3f}, {:.3f}, {:.3f}) alpha ({:.3f}, {:.3f}, {:.3f}) "
-        "beta ({:.3f}, {:.3f}, {:.3f}) lambda ({:.3f}, {:.3f}, {:.3f})",
+        "beta ({:.3f}, {:.3f}, {:.3f}) {}",
         t.sigma_a[0], t.sigma_a[1], t.sigma_a[2], t.beta_m[0], t.beta_m[1], t.beta_m[2],
-        t.beta_n[0], t.beta_n[1], t.beta_n[2], t.scale.lambda[0], t.scale.lambda[1],
-        t.scale.lambda[2]);
+        t.beta_n[0], t.beta_n[1], t.beta_n[2], scale);
 }
 
 void run(const InvertArgs& a) {
@@ -43,6 +54,8 @@ void run(const InvertArgs& a) {
     const inverse::Capture capture = io::read_capture_file(a.capture);
     inverse::InvertOptions options;
     options.seed = std::uint64_t(a.seed);
+    options.vertices = a.scatterings;
+    options.scale = a.scale == "eq5" ? fiber::ScaleForm::Eq5 : fiber::ScaleForm::Constant;
     if (a.iterations > 0)
         for (inverse::InvertStage& s : options.stages) s.iterations = a.iterations;
     InterruptGuard interrupt;
@@ -54,7 +67,7 @@ void run(const InvertArgs& a) {
                          loss, describe(t));
     };
     spdlog::info("{}: {} photos; inverting {} parameters", a.capture,
-                 capture.photos.size(), inverse::parameter_names().size());
+                 capture.photos.size(), inverse::parameter_names(options.scale).size());
     Timer timer;
     const inverse::InvertResult r = inverse::invert(capture, options);
     nlohmann::ordered_json source = {{"capture", a.capture},
@@ -93,6 +106,14 @@ void add_invert_command(CLI::App& app) {
     cmd->add_option("--iterations", a->iterations,
                     "Adam iterations per coarse-to-fine stage (default: 150, 100, 60)");
     cmd->add_option("--seed", a->seed, "Seed of the replayed sampling")
+        ->capture_default_str();
+    cmd->add_option("--scatterings", a->scatterings,
+                    "Scattering events on the thread per replayed path (1: direct light)")
+        ->check(CLI::Range(1, inverse::k_max_replay_vertices))
+        ->capture_default_str();
+    cmd->add_option("--scale", a->scale,
+                    "Scale factors: constant lambdas or the supplement's eq. 5 in theta")
+        ->check(CLI::IsMember({"constant", "eq5"}))
         ->capture_default_str();
     cmd->add_option("--sheets", a->sheets,
                     "Write photo | render | difference sheets (PNG) into this directory");

@@ -15,10 +15,11 @@ namespace {
 /// samples, photo k from stream seed + 977 k: with seed 0 the very sampling a one-stage
 /// inversion of seed 0 replays, whose loss is then exactly 0 at the truth.
 Capture synthetic_capture(const fiber::ThreadParams<double, 3>& truth, int size, int spp,
-                          std::uint64_t seed = 0) {
+                          std::uint64_t seed = 0, int vertices = 1) {
     Capture c = test::thread_capture(size, 2);
     for (std::size_t k = 0; k < c.photos.size(); ++k) {
-        const ReplayImage r = record_photo(c, c.photos[k], spp, seed + 977 * k);
+        const ReplayImage r =
+            record_photo(c, c.photos[k], truth, {spp, seed + 977 * k, 1, vertices});
         const auto img = replay(r, fiber::ThreadBcsdf<double, 3>(truth));
         c.photos[k].image = render::Image(size, size);
         for (std::size_t i = 0; i < img.size(); ++i)
@@ -45,6 +46,7 @@ TEST(Invert, RecoversKnownParametersFromSyntheticPhotos) {
     const Capture c = synthetic_capture(t, 24, 8);
     InvertOptions options;
     options.stages = {{1, 8, 600}};
+    options.vertices = 1;  // direct light: the sampling does not depend on the proposal
     const InvertResult r = invert(c, options);
     ASSERT_TRUE(r.complete);
     EXPECT_LT(r.loss, 1e-4 * r.losses.front()) << r.iterations << " iterations";
@@ -75,7 +77,8 @@ TEST(Invert, ReachesTheNoiseFloorOfNoisyPhotos) {
     InvertOptions options;
     options.stages = {{2, 8, 150}, {1, 8, 150}};
     const InvertResult r = invert(c, options);
-    const double floor = capture_loss(c, t, options.stages.back(), options.seed + 1);
+    const double floor =
+        capture_loss(c, t, options.stages.back(), options.vertices, options.seed + 1);
     EXPECT_LT(r.loss, 2 * floor);
     EXPECT_LT(r.losses.back(), r.losses.front());
 }

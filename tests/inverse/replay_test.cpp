@@ -29,7 +29,8 @@ fiber::ThreadParams<double, 3> test_params() {
 // the same thread: same expectation, computed independently.
 TEST(Replay, MatchesThePathTracersDirectLighting) {
     const Capture c = test_capture();
-    const ReplayImage r = record_photo(c, c.photos[0], 64, 1);
+    const ReplayImage r = record_photo(c, c.photos[0], test_params(),
+                                       {.spp = 64, .seed = 1, .vertices = 1});
     const fiber::ThreadBcsdf<float, 3> model(fiber::cast_params<float>(test_params()));
     const std::vector<Spectrum<float, 3>> img = replay(r, model);
 
@@ -51,11 +52,70 @@ TEST(Replay, MatchesThePathTracersDirectLighting) {
     EXPECT_NEAR(a / b, 1, 0.02);
 }
 
+/// Sum over pixels and channels of \p capture's first photo rendered by the path tracer
+/// with \p params and \p max_depth (Mitsuba's: 2 is direct light only).
+double path_traced_sum(const Capture& c, const fiber::ThreadParams<double, 3>& params,
+                       int max_depth, int spp) {
+    render::Scene s;
+    s.camera = c.photos[0].camera;
+    s.spp = spp;
+    s.max_depth = max_depth;
+    s.materials.push_back(render::FiberMaterial{
+        fiber::ThreadBcsdf<float, 3>(fiber::cast_params<float>(params))});
+    s.shapes.push_back({c.thread, 0, RGB(0)});
+    s.lights = c.photos[0].lights;
+    const render::Image img = render::render(s, {.seed = 2, .progress = false}).image;
+    double sum = 0;
+    for (const auto& p : img.pixels) sum += double(p[0]) + double(p[1]) + double(p[2]);
+    return sum;
+}
+
+double replayed_sum(const ReplayImage& r, const fiber::ThreadParams<double, 3>& params) {
+    double sum = 0;
+    for (const auto& p : replay(r, fiber::ThreadBcsdf<double, 3>(params)))
+        sum += p[0] + p[1] + p[2];
+    return sum;
+}
+
+/// A bright thread (little absorption, strong transmission): much of its light has
+/// scattered between the plies.
+fiber::ThreadParams<double, 3> bright_params() {
+    fiber::ThreadParams<double, 3> t = test_params();
+    t.sigma_a = Spectrum<double, 3>(0.02, 0.1, 0.3);
+    t.scale.lambda = {0.3, 0.6, 0.1};
+    return t;
+}
+
+// Paths with bounces between plies: the replay at 4 scattering events has the path
+// tracer's expectation at max_depth 5, and that light is a sizeable part of the image.
+TEST(Replay, MatchesThePathTracerWithInterPlyBounces) {
+    const Capture c = test_capture();
+    const fiber::ThreadParams<double, 3> t = bright_params();
+    const ReplayImage r =
+        record_photo(c, c.photos[0], t, {.spp = 64, .seed = 1, .vertices = 4});
+    const double replayed = replayed_sum(r, t);
+    EXPECT_NEAR(replayed / path_traced_sum(c, t, 5, 1024), 1, 0.02);
+    const ReplayImage direct =
+        record_photo(c, c.photos[0], t, {.spp = 64, .seed = 1, .vertices = 1});
+    EXPECT_LT(replayed_sum(direct, t), 0.9 * replayed);
+}
+
+// The bounce directions come from a fixed proposal, with its density divided out: the
+// replay stays unbiased for parameters far from the ones it was recorded with.
+TEST(Replay, StaysUnbiasedAwayFromTheProposal) {
+    const Capture c = test_capture();
+    const fiber::ThreadParams<double, 3> recorded = test_params(), t = bright_params();
+    const ReplayImage r =
+        record_photo(c, c.photos[0], recorded, {.spp = 64, .seed = 4, .vertices = 4});
+    EXPECT_NEAR(replayed_sum(r, t) / path_traced_sum(c, t, 5, 1024), 1, 0.03);
+}
+
 // With the sampling held fixed, the image is a smooth function of the parameters, and
 // Dual numbers give its exact derivatives: against central differences of the replay.
 TEST(Replay, GradientsMatchFiniteDifferences) {
     const Capture c = test_capture(12);
-    const ReplayImage r = record_photo(c, c.photos[0], 8, 3);
+    const ReplayImage r =
+        record_photo(c, c.photos[0], test_params(), {.spp = 8, .seed = 3, .vertices = 3});
     using D = Dual<12>;
     const fiber::ThreadParams<double, 3> p = test_params();
     auto with = [&](const fiber::ThreadParams<double, 3>& q) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <loom/math/autodiff.h>
 #include <loom/math/special.h>
 
 namespace loom {
@@ -74,6 +75,23 @@ TEST(TrimmedLogistic, SampleInvertsTheCdf) {
             EXPECT_LE(x, Pi);
             EXPECT_NEAR(lobe.cdf(x), u, 1e-9);
         }
+    }
+}
+
+// Narrow lobes (pi / s past exp's overflow at 709): the density and its derivative in s
+// stay finite; the derivative matches central differences. The inversion reaches such
+// scales when an azimuthal roughness heads for its lower bound.
+TEST(TrimmedLogistic, NarrowLobesHaveFiniteDerivatives) {
+    for (double s : {0.004, 0.002}) {
+        const TrimmedLogistic<Dual<1>> lobe(make_variable<1>(s, 0));
+        const Dual<1> p = lobe.pdf(Dual<1>(0.5 * s));
+        ASSERT_TRUE(std::isfinite(p.value()) && std::isfinite(p.derivatives()[0])) << s;
+        const double h = 1e-4 * s;
+        const double fd = (TrimmedLogistic<double>(s + h).pdf(0.5 * s)
+                           - TrimmedLogistic<double>(s - h).pdf(0.5 * s))
+                          / (2 * h);
+        EXPECT_NEAR(p.derivatives()[0], fd, 1e-5 * std::abs(fd)) << s;
+        EXPECT_NEAR(lobe.cdf(Dual<1>(0.0)).value(), 0.5, 1e-12);
     }
 }
 

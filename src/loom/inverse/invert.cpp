@@ -13,8 +13,10 @@ namespace loom::inverse {
 
 namespace {
 
-constexpr int k_parameters = 12;
-using D = Dual<k_parameters>;
+/// The number of inverted parameters for a scale-factor form (parameter_names()).
+constexpr int parameter_count(fiber::ScaleForm form) {
+    return form == fiber::ScaleForm::Constant ? 12 : 16;
+}
 
 std::vector<fit::ParameterSpec> parameter_specs(const fiber::ThreadParams<double, 3>& t) {
     std::vector<fit::ParameterSpec> specs;
@@ -27,10 +29,40 @@ std::vector<fit::ParameterSpec> parameter_specs(const fiber::ThreadParams<double
     for (int p = 0; p < 3; ++p)
         specs.push_back(
             {fmt::format("beta_{}", p), t.beta_n[std::size_t(p)], 0.01, 1, 0.05});
-    for (int p = 0; p < 3; ++p)
-        specs.push_back(
-            {fmt::format("lambda_{}", p), t.scale.lambda[std::size_t(p)], 0, 1, 0.05});
+    const fiber::ScaleFactors<double>& f = t.scale;
+    if (f.form == fiber::ScaleForm::Constant) {
+        for (int p = 0; p < 3; ++p)
+            specs.push_back(
+                {fmt::format("lambda_{}", p), f.lambda[std::size_t(p)], 0, 1, 0.05});
+    } else {
+        // Bounds that keep r2a cos + r2b >= 0.1 for every cos in [0, 1].
+        specs.push_back({"r0a", f.r0a, -2, 2, 0.02});
+        specs.push_back({"r0b", f.r0b, -2, 2, 0.02});
+        specs.push_back({"r0c", f.r0c, -1, 1, 0.02});
+        specs.push_back({"r1a", f.r1a, 0, 2, 0.05});
+        specs.push_back({"r2a", f.r2a, -0.9, 100, 0.05});
+        specs.push_back({"r2b", f.r2b, 1, 100, 0.05});
+        specs.push_back({"r2c", f.r2c, -1, 1, 0.02});
+    }
     return specs;
+}
+
+/// \p t with scale factors of \p form: eq. 5's coefficients start out as the constant
+/// lambdas (lambda_2 = 1 / r2b), constants as eq. 5 at normal incidence.
+fiber::ThreadParams<double, 3> with_scale_form(fiber::ThreadParams<double, 3> t,
+                                               fiber::ScaleForm form) {
+    fiber::ScaleFactors<double>& f = t.scale;
+    if (f.form == form) return t;
+    if (form == fiber::ScaleForm::Eq5) {
+        f.r0a = f.r0b = f.r2a = f.r2c = 0;
+        f.r0c = f.lambda[0];
+        f.r1a = f.lambda[1];
+        f.r2b = 1 / std::max(f.lambda[2], 0.01);
+    } else {
+        f.lambda = f(1.0);
+    }
+    f.form = form;
+    return t;
 }
 
 /// The thread parameters at unconstrained \p u, as scalars of type T (Dual: d / du).
@@ -39,15 +71,18 @@ fiber::ThreadParams<T, 3> params_at(const std::vector<fit::ParameterSpec>& specs
                                     const std::vector<T>& u,
                                     const fiber::ThreadParams<double, 3>& base) {
     fiber::ThreadParams<T, 3> t = fiber::cast_params<T>(base);
-    t.scale.form = fiber::ScaleForm::Constant;
-    for (int k = 0; k < 3; ++k) {
-        t.sigma_a[k] = fit::from_unconstrained(specs[std::size_t(k)], u[std::size_t(k)]);
-        t.beta_m[std::size_t(k)] =
-            fit::from_unconstrained(specs[std::size_t(3 + k)], u[std::size_t(3 + k)]);
-        t.beta_n[std::size_t(k)] =
-            fit::from_unconstrained(specs[std::size_t(6 + k)], u[std::size_t(6 + k)]);
-        t.scale.lambda[std::size_t(k)] =
-            fit::from_unconstrained(specs[std::size_t(9 + k)], u[std::size_t(9 + k)]);
+    auto x = [&](std::size_t i) { return fit::from_unconstrained(specs[i], u[i]); };
+    for (std::size_t k = 0; k < 3; ++k) {
+        t.sigma_a[int(k)] = x(k);
+        t.beta_m[k] = x(3 + k);
+        t.beta_n[k] = x(6 + k);
+    }
+    fiber::ScaleFactors<T>& f = t.scale;
+    if (f.form == fiber::ScaleForm::Constant) {
+        for (std::size_t p = 0; p < 3; ++p) f.lambda[p] = x(9 + p);
+    } else {
+        f.r0a = x(9), f.r0b = x(10), f.r0c = x(11), f.r1a = x(12);
+        f.r2a = x(13), f.r2b = x(14), f.r2c = x(15);
     }
     return t;
 }
@@ -60,8 +95,9 @@ struct Target {
     double norm = 0;  ///< sum_masked |photo|^2
 };
 
-Target make_target(const Capture& capture, const Photo& photo, const InvertStage& stage,
-                   std::uint64_t seed) {
+Target make_target(const Capture& capture, const Photo& photo,
+                   const fiber::ThreadParams<double, 3>& proposal,
+                   const InvertStage& stage, int vertices, std::uint64_t seed) {
     const int w = photo.image.width, h = photo.image.height;
     const int d =
         (w % stage.downsample == 0 && h % stage.downsample == 0) ? stage.downsample : 1;
@@ -70,7 +106,7 @@ Target make_target(const Capture& capture, const Photo& photo, const InvertStage
                         photo.name, photo.camera.width, photo.camera.height, w, h),
             "invert");
     Target t;
-    t.replay = record_photo(capture, photo, stage.spp, seed, d);
+    t.replay = record_photo(capture, photo, proposal, {stage.spp, seed, d, vertices});
     const int rw = t.replay.width, rh = t.replay.height;
     t.pixels.assign(std::size_t(rw) * std::size_t(rh), RGB(0));
     t.mask.assign(t.pixels.size(), 0.0f);
@@ -112,27 +148,85 @@ T target_loss(const Target& t, const fiber::ThreadParams<T, 3>& params) {
     return sum / T(t.norm);
 }
 
-std::vector<Target> make_targets(const Capture& capture, const InvertStage& stage,
+/// The capture's photos recorded for replay, photo i from streams of seed + 977 i.
+std::vector<Target> make_targets(const Capture& capture,
+                                 const fiber::ThreadParams<double, 3>& proposal,
+                                 const InvertStage& stage, int vertices,
                                  std::uint64_t seed) {
     std::vector<Target> targets;
     for (std::size_t i = 0; i < capture.photos.size(); ++i)
-        targets.push_back(make_target(capture, capture.photos[i], stage, seed + 977 * i));
+        targets.push_back(make_target(capture, capture.photos[i], proposal, stage,
+                                      vertices, seed + 977 * i));
     return targets;
+}
+
+/// One stage of invert() with N = parameter_count(result.params.scale.form) Dual
+/// derivatives; updates \p result.
+template <int N>
+void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int index,
+               const InvertOptions& options, InvertResult& result) {
+    using D = Dual<N>;
+    const std::vector<fit::ParameterSpec> specs = parameter_specs(result.params);
+    std::vector<double> u0, rates;
+    for (const fit::ParameterSpec& p : specs) {
+        u0.push_back(
+            fit::to_unconstrained(p, std::clamp(p.initial, p.lo + 1e-6, p.hi - 1e-6)));
+        rates.push_back(p.learning_rate);
+    }
+    const fiber::ThreadParams<double, 3> base = result.params;
+    int iteration = 0;
+    bool stopped = false;
+    std::vector<double> best_u = u0;
+    double best_loss = Infinity;
+    fit::Objective objective = [&](std::span<const double> u, std::span<double> grad) {
+        // After a stop request Adam sees a flat objective and ends on its plateau test.
+        if (stopped || (options.stop && options.stop->load())) {
+            stopped = true;
+            std::fill(grad.begin(), grad.end(), 0.0);
+            return best_loss;
+        }
+        std::vector<D> du;
+        for (int i = 0; i < N; ++i) du.push_back(make_variable<N>(u[std::size_t(i)], i));
+        const fiber::ThreadParams<D, 3> p = params_at(specs, du, base);
+        D loss(0);
+        for (const Target& t : targets) loss += target_loss(t, p);
+        for (int i = 0; i < N; ++i) grad[std::size_t(i)] = loss.derivatives()[i];
+        if (loss.value() < best_loss) {
+            best_loss = loss.value();
+            best_u.assign(u.begin(), u.end());
+        }
+        result.losses.push_back(loss.value());
+        if (options.progress) {
+            const std::vector<double> uv(u.begin(), u.end());
+            options.progress(index, iteration, loss.value(), params_at(specs, uv, base));
+        }
+        ++iteration;
+        return loss.value();
+    };
+    fit::AdamOptions adam;
+    adam.max_iterations = stage.iterations;
+    adam.patience = 30;
+    const fit::AdamResult r = fit::minimize_adam(objective, u0, rates, adam);
+    result.iterations += iteration;
+    result.params = params_at(specs, stopped ? best_u : r.u, base);
+    result.loss = stopped ? best_loss : r.loss;
+    result.complete = !stopped;
 }
 
 }  // namespace
 
-std::vector<std::string> parameter_names() {
+std::vector<std::string> parameter_names(fiber::ScaleForm form) {
     std::vector<std::string> names;
-    for (const fit::ParameterSpec& s : parameter_specs(fiber::ThreadParams<double, 3>{}))
+    for (const fit::ParameterSpec& s :
+         parameter_specs(with_scale_form(fiber::ThreadParams<double, 3>{}, form)))
         names.push_back(s.name);
     return names;
 }
 
 double capture_loss(const Capture& capture, const fiber::ThreadParams<double, 3>& params,
-                    const InvertStage& stage, std::uint64_t seed) {
+                    const InvertStage& stage, int vertices, std::uint64_t seed) {
     double loss = 0;
-    for (const Target& t : make_targets(capture, stage, seed))
+    for (const Target& t : make_targets(capture, params, stage, vertices, seed))
         loss += target_loss(t, params);
     return loss;
 }
@@ -141,67 +235,20 @@ InvertResult invert(const Capture& capture, const InvertOptions& options) {
     require(!capture.photos.empty(), "the capture has no photos", "invert");
     require(!options.stages.empty(), "no inversion stages", "invert");
     InvertResult result;
-    result.params = options.initial;
-    result.params.scale.form = fiber::ScaleForm::Constant;
-    for (std::size_t s = 0; s < options.stages.size(); ++s) {
+    result.params = with_scale_form(options.initial, options.scale);
+    for (std::size_t s = 0; s < options.stages.size() && result.complete; ++s) {
         const InvertStage& stage = options.stages[s];
         require(stage.iterations >= 1 && stage.iterations <= 100000,
                 "stage iterations must be in [1, 100000]", "invert");
-        const std::vector<Target> targets =
-            make_targets(capture, stage, options.seed + s);
-        const std::vector<fit::ParameterSpec> specs = parameter_specs(result.params);
-        std::vector<double> u0, rates;
-        for (const fit::ParameterSpec& p : specs) {
-            u0.push_back(fit::to_unconstrained(
-                p, std::clamp(p.initial, p.lo + 1e-6, p.hi - 1e-6)));
-            rates.push_back(p.learning_rate);
-        }
-        const fiber::ThreadParams<double, 3> base = result.params;
-        int iteration = 0;
-        bool stopped = false;
-        std::vector<double> best_u = u0;
-        double best_loss = Infinity;
-        fit::Objective objective = [&](std::span<const double> u,
-                                       std::span<double> grad) {
-            // After a stop request Adam sees a flat objective and ends on its plateau
-            // test.
-            if (stopped || (options.stop && options.stop->load())) {
-                stopped = true;
-                std::fill(grad.begin(), grad.end(), 0.0);
-                return best_loss;
-            }
-            std::vector<D> du;
-            for (int i = 0; i < k_parameters; ++i)
-                du.push_back(make_variable<k_parameters>(u[std::size_t(i)], i));
-            const fiber::ThreadParams<D, 3> p = params_at(specs, du, base);
-            D loss(0);
-            for (const Target& t : targets) loss += target_loss(t, p);
-            for (int i = 0; i < k_parameters; ++i)
-                grad[std::size_t(i)] = loss.derivatives()[i];
-            if (loss.value() < best_loss) {
-                best_loss = loss.value();
-                best_u.assign(u.begin(), u.end());
-            }
-            result.losses.push_back(loss.value());
-            if (options.progress) {
-                const std::vector<double> uv(u.begin(), u.end());
-                options.progress(int(s), iteration, loss.value(),
-                                 params_at(specs, uv, base));
-            }
-            ++iteration;
-            return loss.value();
-        };
-        fit::AdamOptions adam;
-        adam.max_iterations = stage.iterations;
-        adam.patience = 30;
-        const fit::AdamResult r = fit::minimize_adam(objective, u0, rates, adam);
-        result.iterations += iteration;
-        result.params = params_at(specs, stopped ? best_u : r.u, base);
-        result.loss = stopped ? best_loss : r.loss;
-        if (stopped) {
-            result.complete = false;
-            break;
-        }
+        // Each stage's bounce directions are proposed from its starting parameters.
+        const std::vector<Target> targets = make_targets(
+            capture, result.params, stage, options.vertices, options.seed + s);
+        if (options.scale == fiber::ScaleForm::Constant)
+            run_stage<parameter_count(fiber::ScaleForm::Constant)>(targets, stage, int(s),
+                                                                   options, result);
+        else
+            run_stage<parameter_count(fiber::ScaleForm::Eq5)>(targets, stage, int(s),
+                                                              options, result);
     }
     return result;
 }

@@ -19,7 +19,11 @@ struct InvertStage {
 struct InvertOptions {
     /// Coarse to fine; each stage starts from the previous one's best parameters.
     std::vector<InvertStage> stages = {{4, 8, 150}, {2, 8, 100}, {1, 8, 60}};
-    fiber::ThreadParams<double, 3> initial;  ///< the starting point (constant lambdas)
+    fiber::ThreadParams<double, 3> initial;  ///< the starting point
+    /// The scale factors inverted: three constants, or eq. 5's seven coefficients (from
+    /// the initial lambdas if those are constants).
+    fiber::ScaleForm scale = fiber::ScaleForm::Constant;
+    int vertices = 3;  ///< scattering events on the thread per replayed path (replay.h)
     std::uint64_t seed = 0;
     const std::atomic<bool>* stop = nullptr;  ///< keeps the best parameters so far
     /// Called after every iteration: stage, iteration, loss, current parameters.
@@ -35,14 +39,19 @@ struct InvertResult {
 };
 
 /// The names of the inverted parameters, in their order: sigma_a (3), alpha_p (3),
-/// beta_p (3), lambda_p (3) of the thread BCSDF (constant scale factors).
-std::vector<std::string> parameter_names();
+/// beta_p (3), then lambda_p (3) or eq. 5's r0a r0b r0c r1a r2a r2b r2c.
+std::vector<std::string> parameter_names(
+    fiber::ScaleForm form = fiber::ScaleForm::Constant);
 
 /// \brief The relative L2 loss of \p params over the capture's photos at \p stage:
 /// sum over photos of sum_masked |render - photo|^2 / sum_masked |photo|^2, renders by
-/// path replay (replay.h), photos box-filtered to the stage's resolution.
+/// path replay (replay.h, bounces proposed from \p params), photos box-filtered to the
+/// stage's resolution. (The renders' own variance adds to it and so favours parameters
+/// with quieter renders; the decorrelated product of two replays' errors would not, but
+/// with samples held fixed Adam learns to exploit its noise: narrow lobes whose spikes
+/// miss each other score below zero.)
 double capture_loss(const Capture& capture, const fiber::ThreadParams<double, 3>& params,
-                    const InvertStage& stage, std::uint64_t seed);
+                    const InvertStage& stage, int vertices, std::uint64_t seed);
 
 /// \brief Thread BCSDF parameters from the capture's photos: Adam (fit/adam.h) on the
 /// bounded parameters of parameter_names(), exact gradients by Dual numbers through the

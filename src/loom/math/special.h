@@ -91,9 +91,13 @@ public:
     }
 
 private:
+    /// 1 / (1 + e^(-x/s)), evaluated with e^(-|x|/s) so that neither it nor its Dual
+    /// derivatives overflow for narrow lobes (pi / s beyond 700).
     T untrimmed_cdf(const T& x) const {
         using std::exp;
-        return T(1) / (T(1) + exp(-x * m_inv_s));
+        if (value_of(x) >= 0) return T(1) / (T(1) + exp(-x * m_inv_s));
+        T e = exp(x * m_inv_s);
+        return e / (T(1) + e);
     }
 
     T m_s, m_inv_s, m_cdf_lo, m_mass;
