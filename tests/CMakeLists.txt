@@ -57,7 +57,7 @@ loom_test_suite(render_tests LABEL fast
     LIBS loom_render)
 
 loom_test_suite(inverse_tests LABEL fast
-    SOURCES inverse/invert_test.cpp inverse/replay_test.cpp
+    SOURCES inverse/invert_test.cpp inverse/replay_test.cpp inverse/synthetic_test.cpp
     LIBS loom_inverse)
 
 loom_test_suite(io_tests LABEL fast

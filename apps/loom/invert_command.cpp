@@ -104,7 +104,7 @@ void add_invert_command(CLI::App& app) {
     cmd->add_option("--out", a->out, "Write the loom.thread/1 result here")
         ->capture_default_str();
     cmd->add_option("--iterations", a->iterations,
-                    "Adam iterations per coarse-to-fine stage (default: 150, 100, 60)");
+                    "Adam iterations per coarse-to-fine stage (default: 150, 100, 30)");
     cmd->add_option("--seed", a->seed, "Seed of the replayed sampling")
         ->capture_default_str();
     cmd->add_option("--scatterings", a->scatterings,

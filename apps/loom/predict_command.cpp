@@ -15,6 +15,7 @@
 #include <loom/core/interrupt.h>
 #include <loom/core/timer.h>
 #include <loom/inverse/invert.h>
+#include <loom/inverse/synthetic.h>
 #include <loom/io/capture_file.h>
 #include <loom/io/fit_json.h>
 #include <loom/io/image_file.h>
@@ -44,59 +45,49 @@ fs::path scenes_dir() {
     return fs::path(LOOM_SOURCE_DIR) / "scenes";
 }
 
-/// \brief A synthetic capture of a 2-ply thread: four views around it under a point
-/// light and a dim sky, rendered with the path tracer (all bounces, so the inversion's
-/// direct-lighting model is not the generator). Its plies scatter by the thread BCSDF of
-/// scenes/thread_sim3d.json, dyed, or with \p chiang by Chiang's fiber model (the check
-/// that a thread BCSDF inverted from photos of Chiang fibers reproduces them).
+/// \brief A synthetic capture of a 2-ply thread (inverse/synthetic.h): six training
+/// views in capture.json and two held-out views in heldout.json, rendered with the path
+/// tracer (all bounces). Its plies scatter by the thread BCSDF of
+/// scenes/thread_sim3d.json, dyed (truth.json), or with \p chiang by Chiang's fiber model
+/// (the check that a thread BCSDF inverted from photos of Chiang fibers reproduces them).
 void synthesize(const fs::path& dir, int size, bool chiang) {
     fiber::ThreadParams<double, 3> truth =
         io::read_thread_file(scenes_dir() / "thread_sim3d.json");
     truth.sigma_a = Spectrum<double, 3>(0.15, 0.6, 1.4);
-    inverse::StraightThread t;
-    t.start = {-1.5, 0, 0};
-    t.end = {1.5, 0, 0};
-    t.thread_radius = 0.12;
-    t.pitch = 0.5;
-    inverse::Capture c;
-    c.thread = inverse::straight_thread_curves(t);
-    c.thread_radius = t.thread_radius;
-    render::Scene s;
     fiber::ChiangParams<Float, 3> fiber_params;
     fiber_params.sigma_a = RGB(0.2f, 0.5f, 1.0f);
-    s.materials.push_back(
+    const render::Material material =
         chiang ? render::FiberMaterial{fiber::ChiangBcsdf<Float, 3>(fiber_params)}
                : render::FiberMaterial{
-                   fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(truth))});
-    s.shapes.push_back({c.thread, 0, RGB(0)});
-    s.spp = 256;
-    s.max_depth = 8;
-    const char* names[] = {"front", "left", "right", "below"};
-    const double azimuth[] = {0, -0.6, 0.6, 2.4};
-    for (int k = 0; k < 4; ++k) {
-        inverse::Photo p;
-        p.name = names[k];
-        const Eigen::Vector3d origin(0, 2.5 * std::sin(azimuth[k]),
-                                     2.5 * std::cos(azimuth[k]));
-        p.camera.to_world =
-            render::look_at(origin, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0));
-        p.camera.fov_deg = 14;
-        p.camera.width = p.camera.height = size;
-        p.lights = {render::PointLight{{1.5f, 2.0f, 2.5f}, RGB(8)},
-                    render::ConstantLight{RGB(0.03f)}};
-        s.camera = p.camera;
-        s.lights = p.lights;
-        p.image = render::render(s, {.seed = std::uint64_t(k), .progress = false}).image;
-        c.photos.push_back(std::move(p));
+                   fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(truth))};
+    const inverse::StraightThread t = inverse::synthetic_thread();
+    for (const bool held_out : {false, true}) {
+        inverse::Capture c;
+        c.thread = inverse::straight_thread_curves(t);
+        c.thread_radius = t.thread_radius;
+        c.photos = inverse::synthetic_views(size, held_out);
+        render_photos(c, material, 256, held_out ? 100 : 0);
+        const fs::path file = dir / (held_out ? "heldout.json" : "capture.json");
+        io::write_capture_file(file, c, t);
+        spdlog::info("wrote {} photos to {}", c.photos.size(), file.string());
     }
-    io::write_capture_file(dir / "capture.json", c, t);
     if (!chiang)  // a thread BCSDF: the parameters an inversion should find
         write_file_atomic(
             dir / "truth.json",
             io::thread_to_json(truth, {{"note", "the thread the photos show"}}).dump(2)
                 + "\n");
-    spdlog::info("wrote a synthetic capture of 4 photos to {}",
-                 (dir / "capture.json").string());
+}
+
+/// Writes photo | render | difference sheets into \p dir; each photo's relative RMS
+/// error by name.
+nlohmann::ordered_json photo_errors(const inverse::Capture& capture,
+                                    const fiber::ThreadParams<double, 3>& params,
+                                    const fs::path& dir) {
+    const std::vector<double> errors = write_inversion_sheets(capture, params, dir);
+    nlohmann::ordered_json out;
+    for (std::size_t k = 0; k < errors.size(); ++k)
+        out[capture.photos[k].name] = errors[k];
+    return out;
 }
 
 void run(const PredictArgs& a) {
@@ -137,16 +128,36 @@ void run(const PredictArgs& a) {
                              .dump(2)
                          + "\n");
     const double invert_seconds = timer.seconds();
-    const std::vector<double> errors =
-        write_inversion_sheets(capture, r.params, out / "sheets");
     write_loss_plot(r.losses, out / "loss.png");
     report["inversion"] = {{"loss", r.loss},
                            {"iterations", r.iterations},
                            {"seconds", invert_seconds},
-                           {"relative_rms_error_per_photo", errors}};
+                           {"relative_rms_error_per_photo",
+                            photo_errors(capture, r.params, out / "sheets")}};
     spdlog::info(
         "inverted in {:.1f} s (loss {:.4g}): {}; photo | render | difference in {}",
         invert_seconds, r.loss, thread_file.string(), (out / "sheets").string());
+    // Views kept out of the inversion (heldout.json beside the capture), and for a
+    // synthetic capture the thread its photos were rendered from (truth.json).
+    const fs::path held_out_path = capture_path.parent_path() / "heldout.json",
+                   truth_path = capture_path.parent_path() / "truth.json";
+    if (fs::exists(held_out_path)) {
+        const inverse::Capture held_out = io::read_capture_file(held_out_path);
+        nlohmann::ordered_json h = {{"capture", held_out_path.string()},
+                                    {"relative_rms_error_per_photo",
+                                     photo_errors(held_out, r.params, out / "sheets")}};
+        if (fs::exists(truth_path)) {
+            const fiber::ThreadParams<double, 3> truth = io::read_thread_file(truth_path);
+            for (const inverse::Photo& p : held_out.photos) {
+                const double d =
+                    inverse::appearance_difference(held_out, p, r.params, truth, 256, 77);
+                h["appearance_difference_from_truth"][p.name] = d;
+                spdlog::info("held-out view {}: {:.2f} % from the true thread's look",
+                             p.name, 100 * d);
+            }
+        }
+        report["held_out"] = h;
+    }
 
     // 2. Weave the fabric.
     timer.restart();

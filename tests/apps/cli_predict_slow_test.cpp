@@ -1,9 +1,11 @@
 // loom predict end to end (slow label: full inversions).
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <loom/io/fit_json.h>
 #include <loom/io/image_file.h>
@@ -22,8 +24,17 @@ TEST(PredictCli, InvertsWeavesAndRendersTheDefaultCapture) {
     for (const auto& p : img.pixels) mean += (p[0] + p[1] + p[2]) / 3;
     EXPECT_GT(mean / double(img.pixels.size()), 0.01);  // the cloth is lit
     EXPECT_NO_THROW(loom::io::read_thread_file(dir / "thread.json"));
-    EXPECT_TRUE(std::filesystem::exists(dir / "report.json"));
     EXPECT_TRUE(std::filesystem::exists(dir / "patch.json"));
+    // The round trip on views the inversion did not see: the inverted thread looks like
+    // the one the photos were rendered from (issue 9's target: within 2 %).
+    const nlohmann::json report =
+        nlohmann::json::parse(std::ifstream(dir / "report.json"));
+    EXPECT_EQ(report["inversion"]["relative_rms_error_per_photo"].size(), 6u);
+    const nlohmann::json& held_out =
+        report["held_out"]["appearance_difference_from_truth"];
+    ASSERT_EQ(held_out.size(), 2u);
+    for (const auto& [view, difference] : held_out.items())
+        EXPECT_LT(difference.get<double>(), 0.025) << view;
     std::filesystem::remove_all(dir);
 }
 

@@ -200,4 +200,23 @@ TEST(ThreadDerivatives, MatchFiniteDifferencesAtRandomConfigurations) {
     expect_effects(effect_eq5, ScaleForm::Eq5);
 }
 
+// A ray grazing the thread's edge hits it at exactly h = +-1 (seen in path replays): the
+// parameter derivatives stay finite there (asin(h) at |h| = 1 once gave 0 / 0).
+TEST(ThreadDerivatives, FiniteAtTheEdgeOfTheThread) {
+    ThreadParams<Dual<2>, 3> p;
+    p.sigma_a = Spectrum<Dual<2>, 3>(make_variable<2>(1e-6, 0));
+    p.beta_n[1] = make_variable<2>(0.5, 1);
+    const ThreadBcsdf<Dual<2>, 3> t(p);
+    const Vec3<Dual<2>> wo(Dual<2>(0.575858712), Dual<2>(0), Dual<2>(0.817549288)),
+        wi(Dual<2>(0.60275352), Dual<2>(0.673611403), Dual<2>(0.427709937));
+    for (double h : {-1.0, 1.0}) {
+        const auto f = t.eval(Dual<2>(h), wo, wi);
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_TRUE(std::isfinite(f[c].value())) << h;
+            EXPECT_TRUE(std::isfinite(f[c].derivatives()[0])) << h;
+            EXPECT_TRUE(std::isfinite(f[c].derivatives()[1])) << h;
+        }
+    }
+}
+
 }  // namespace loom::fiber

@@ -45,7 +45,7 @@ TEST(Invert, RecoversKnownParametersFromSyntheticPhotos) {
     const fiber::ThreadParams<double, 3> t = truth();
     const Capture c = synthetic_capture(t, 24, 8);
     InvertOptions options;
-    options.stages = {{1, 8, 600}};
+    options.stages = {{0, 8, 600}};
     options.vertices = 1;  // direct light: the sampling does not depend on the proposal
     const InvertResult r = invert(c, options);
     ASSERT_TRUE(r.complete);
@@ -75,7 +75,7 @@ TEST(Invert, ReachesTheNoiseFloorOfNoisyPhotos) {
     const fiber::ThreadParams<double, 3> t = truth();
     const Capture c = synthetic_capture(t, 24, 32, 100);
     InvertOptions options;
-    options.stages = {{2, 8, 150}, {1, 8, 150}};
+    options.stages = {{12, 8, 150}, {0, 8, 150}};
     const InvertResult r = invert(c, options);
     const double floor =
         capture_loss(c, t, options.stages.back(), options.vertices, options.seed + 1);
@@ -87,7 +87,7 @@ TEST(Invert, StopKeepsTheBestParameters) {
     const Capture c = synthetic_capture(truth(), 16, 4);
     std::atomic<bool> stop{false};
     InvertOptions options;
-    options.stages = {{1, 4, 500}};
+    options.stages = {{0, 4, 500}};
     options.stop = &stop;
     int calls = 0;
     options.progress = [&](int, int, double, const fiber::ThreadParams<double, 3>&) {
@@ -98,6 +98,23 @@ TEST(Invert, StopKeepsTheBestParameters) {
     EXPECT_EQ(r.iterations, 20);
     EXPECT_LE(r.loss, r.losses.front());
     EXPECT_EQ(parameter_names().size(), 12u);
+}
+
+// With eq. 5's scale factors the inversion moves their seven coefficients instead of the
+// three lambdas (the photos here are at theta near 0, where eq. 5 reduces to constants)
+// and fits the photos as well.
+TEST(Invert, FitsEq5ScaleFactors) {
+    const Capture c = synthetic_capture(truth(), 16, 8);
+    InvertOptions options;
+    options.stages = {{0, 8, 300}};
+    options.vertices = 1;
+    options.scale = fiber::ScaleForm::Eq5;
+    const InvertResult r = invert(c, options);
+    EXPECT_EQ(r.params.scale.form, fiber::ScaleForm::Eq5);
+    EXPECT_EQ(parameter_names(fiber::ScaleForm::Eq5).size(), 16u);
+    EXPECT_LT(r.loss, 1e-2 * r.losses.front());
+    const fiber::ThreadParams<double, 3> t = truth();
+    EXPECT_NEAR(r.params.scale(1.0)[0], t.scale.lambda[0], 0.1 * t.scale.lambda[0]);
 }
 
 TEST(Invert, BadCapturesAreRefused) {

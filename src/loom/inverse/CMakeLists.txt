@@ -2,6 +2,7 @@ add_library(loom_inverse STATIC
     capture.cpp  capture.h
     invert.cpp   invert.h
     replay.cpp   replay.h
+    synthetic.cpp synthetic.h
 )
 target_link_libraries(loom_inverse PUBLIC loom_render loom_fit loom_yarn loom_core
     PRIVATE loom_warnings)

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <loom/core/error.h>
+#include <loom/core/parallel.h>
 #include <loom/fit/adam.h>
 #include <loom/fit/parameters.h>
 #include <loom/inverse/invert.h>
@@ -18,6 +19,16 @@ constexpr int parameter_count(fiber::ScaleForm form) {
     return form == fiber::ScaleForm::Constant ? 12 : 16;
 }
 
+/// \brief e^{2 mean(sigma_a)}: photos determine the transmitted lobes' lambda_p
+/// e^{-sigma_a l} with a chord l near 2 much better than either factor (the two trade off
+/// along a long, shallow valley). Moving lambda_p / transmitted_scale instead turns that
+/// valley into (nearly) the sigma_a axes, which Adam's per-coordinate steps follow fast.
+template <typename T>
+T transmitted_scale(const Spectrum<T, 3>& sigma_a) {
+    using std::exp;
+    return exp(T(2.0 / 3.0) * (sigma_a[0] + sigma_a[1] + sigma_a[2]));
+}
+
 std::vector<fit::ParameterSpec> parameter_specs(const fiber::ThreadParams<double, 3>& t) {
     std::vector<fit::ParameterSpec> specs;
     const char* rgb = "rgb";
@@ -31,9 +42,13 @@ std::vector<fit::ParameterSpec> parameter_specs(const fiber::ThreadParams<double
             {fmt::format("beta_{}", p), t.beta_n[std::size_t(p)], 0.01, 1, 0.05});
     const fiber::ScaleFactors<double>& f = t.scale;
     if (f.form == fiber::ScaleForm::Constant) {
+        // The transmitted lobes' energies move as lambda_p e^{-2 mean(sigma_a)}
+        // (transmitted_scale), what the photos determine best.
+        const double transmitted = transmitted_scale(t.sigma_a);
         for (int p = 0; p < 3; ++p)
-            specs.push_back(
-                {fmt::format("lambda_{}", p), f.lambda[std::size_t(p)], 0, 1, 0.05});
+            specs.push_back({fmt::format("lambda_{}", p),
+                             f.lambda[std::size_t(p)] / (p == 0 ? 1 : transmitted), 0, 1,
+                             0.05});
     } else {
         // Bounds that keep r2a cos + r2b >= 0.1 for every cos in [0, 1].
         specs.push_back({"r0a", f.r0a, -2, 2, 0.02});
@@ -79,7 +94,9 @@ fiber::ThreadParams<T, 3> params_at(const std::vector<fit::ParameterSpec>& specs
     }
     fiber::ScaleFactors<T>& f = t.scale;
     if (f.form == fiber::ScaleForm::Constant) {
-        for (std::size_t p = 0; p < 3; ++p) f.lambda[p] = x(9 + p);
+        const T transmitted = transmitted_scale(t.sigma_a);
+        f.lambda[0] = x(9);
+        for (std::size_t p = 1; p < 3; ++p) f.lambda[p] = x(9 + p) * transmitted;
     } else {
         f.r0a = x(9), f.r0b = x(10), f.r0c = x(11), f.r1a = x(12);
         f.r2a = x(13), f.r2b = x(14), f.r2c = x(15);
@@ -99,8 +116,9 @@ Target make_target(const Capture& capture, const Photo& photo,
                    const fiber::ThreadParams<double, 3>& proposal,
                    const InvertStage& stage, int vertices, std::uint64_t seed) {
     const int w = photo.image.width, h = photo.image.height;
-    const int d =
-        (w % stage.downsample == 0 && h % stage.downsample == 0) ? stage.downsample : 1;
+    int d = 1;
+    for (int k = 2; stage.size > 0 && std::max(w, h) / k >= stage.size; ++k)
+        if (w % k == 0 && h % k == 0) d = k;
     require(photo.camera.width == w && photo.camera.height == h,
             fmt::format("photo '{}': the camera's film is {}x{}, the image {}x{}",
                         photo.name, photo.camera.width, photo.camera.height, w, h),
@@ -188,8 +206,12 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
         std::vector<D> du;
         for (int i = 0; i < N; ++i) du.push_back(make_variable<N>(u[std::size_t(i)], i));
         const fiber::ThreadParams<D, 3> p = params_at(specs, du, base);
+        // The photos in parallel, summed in their order (the same at any thread count).
+        std::vector<D> losses(targets.size());
+        parallel_for(targets.size(),
+                     [&](std::uint64_t i) { losses[i] = target_loss(targets[i], p); });
         D loss(0);
-        for (const Target& t : targets) loss += target_loss(t, p);
+        for (const D& l : losses) loss += l;
         for (int i = 0; i < N; ++i) grad[std::size_t(i)] = loss.derivatives()[i];
         if (loss.value() < best_loss) {
             best_loss = loss.value();

@@ -9,17 +9,32 @@
 
 namespace loom::inverse {
 
+/// The thread BCSDF's default parameters with sigma_a 0.5 in every channel.
+inline fiber::ThreadParams<double, 3> default_initial() {
+    fiber::ThreadParams<double, 3> t;
+    t.sigma_a = Spectrum<double, 3>(0.5);
+    return t;
+}
+
 /// One resolution / sample-count level of the coarse-to-fine inversion.
 struct InvertStage {
-    int downsample = 1;  ///< photo pixels per rendered pixel along each side
-    int spp = 16;        ///< replay samples per rendered pixel
+    /// The rendered images' longer side: photos are box-filtered by the largest factor
+    /// that divides both their sides and leaves at least this many pixels (0: full
+    /// resolution). The cost of a stage is then that of its size, whatever the photos'.
+    int size = 0;
+    int spp = 16;  ///< replay samples per rendered pixel
     int iterations = 100;
 };
 
 struct InvertOptions {
     /// Coarse to fine; each stage starts from the previous one's best parameters.
-    std::vector<InvertStage> stages = {{4, 8, 150}, {2, 8, 100}, {1, 8, 60}};
-    fiber::ThreadParams<double, 3> initial;  ///< the starting point
+    /// Many samples per rendered pixel, most in the last stage: the renders' variance
+    /// adds to the loss and blurs its minimum along the directions the photos barely
+    /// determine (docs/inversion.md).
+    std::vector<InvertStage> stages = {{32, 32, 150}, {64, 32, 100}, {64, 128, 30}};
+    /// The starting point: the thread BCSDF's defaults with sigma_a 0.5 (a bounded
+    /// parameter that starts on its bound cannot leave it: its map is flat there).
+    fiber::ThreadParams<double, 3> initial = default_initial();
     /// The scale factors inverted: three constants, or eq. 5's seven coefficients (from
     /// the initial lambdas if those are constants).
     fiber::ScaleForm scale = fiber::ScaleForm::Constant;

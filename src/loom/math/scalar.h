@@ -76,20 +76,25 @@ plain_t<E> safe_sqrt(const E& x) {
     return T(sqrt(T(x)));
 }
 
-/// asin of x clamped to [-1, 1].
+/// asin of x clamped to [-1, 1]; at and beyond +-1 a constant (zero derivative: Dual
+/// numbers would otherwise divide their zero derivative by sqrt(1 - x^2) = 0).
 template <typename E>
 plain_t<E> safe_asin(const E& x) {
     using std::asin;
     using T = plain_t<E>;
-    return T(asin(clamp(x, -1, 1)));
+    if (value_of(x) >= 1) return T(Pi / 2);
+    if (value_of(x) <= -1) return T(-Pi / 2);
+    return T(asin(T(x)));
 }
 
-/// acos of x clamped to [-1, 1].
+/// acos of x clamped to [-1, 1], constant at and beyond +-1 (see safe_asin).
 template <typename E>
 plain_t<E> safe_acos(const E& x) {
     using std::acos;
     using T = plain_t<E>;
-    return T(acos(clamp(x, -1, 1)));
+    if (value_of(x) >= 1) return T(0);
+    if (value_of(x) <= -1) return T(Pi);
+    return T(acos(T(x)));
 }
 
 /// Wraps an angle to [-pi, pi].

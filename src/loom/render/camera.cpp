@@ -52,13 +52,19 @@ Eigen::Matrix4d look_at(const Eigen::Vector3d& origin, const Eigen::Vector3d& ta
 }
 
 Point2f sample_pixel_filter(PixelFilter filter, Rng& rng) {
-    if (filter == PixelFilter::Box) return {rng.uniform_float(), rng.uniform_float()};
+    const Point2f u{rng.uniform_float(), rng.uniform_float()};
+    return sample_pixel_filter(filter, u, rng);
+}
+
+Point2f sample_pixel_filter(PixelFilter filter, Point2f u, Rng& rng) {
+    if (filter == PixelFilter::Box) return u;
     // Box-Muller pairs until both fall within the truncation radius (99.99 % first try).
     for (;;) {
-        const float r = 0.5f * std::sqrt(-2 * std::log(1 - rng.uniform_float()));
-        const float a = 2 * float(Pi) * rng.uniform_float();
+        const float r = 0.5f * std::sqrt(-2 * std::log(1 - u.x));
+        const float a = 2 * float(Pi) * u.y;
         const float x = r * std::cos(a), y = r * std::sin(a);
         if (std::abs(x) <= 2 && std::abs(y) <= 2) return {0.5f + x, 0.5f + y};
+        u = {rng.uniform_float(), rng.uniform_float()};
     }
 }
 

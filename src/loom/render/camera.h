@@ -37,4 +37,8 @@ Eigen::Matrix4d look_at(const Eigen::Vector3d& origin, const Eigen::Vector3d& ta
 /// centre plus a normal offset of standard deviation 0.5, truncated at 2.
 Point2f sample_pixel_filter(PixelFilter filter, Rng& rng);
 
+/// The same from the uniform point \p u in [0, 1)^2 (a stratified pattern stays
+/// stratified through the map); \p rng serves only the rare rejected Gaussian tail.
+Point2f sample_pixel_filter(PixelFilter filter, Point2f u, Rng& rng);
+
 }  // namespace loom::render

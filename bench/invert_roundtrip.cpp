@@ -1,0 +1,127 @@
+// The round-trip validation of issue 9: for several known thread BCSDFs, photos of the
+// synthetic capture (inverse/synthetic.h; six training views) are path-traced with all
+// bounces, without noise to speak of (--clean-spp, default 512) and with noise
+// (--noisy-spp, default 32), inverted from the default initial values, and compared:
+//
+//   build/bench/invert_roundtrip [--size N] [--clean-spp S] [--noisy-spp S] [--sets K]
+//                                [--json FILE]
+//
+// Prints, per set and noise level, each parameter's relative error, the inverted thread's
+// appearance difference from the true one in the two held-out views and the six training
+// views (common-sample replays at 256 spp, all bounces), and the inversion's time.
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <loom/core/timer.h>
+#include <loom/inverse/invert.h>
+#include <loom/inverse/synthetic.h>
+
+namespace {
+
+using loom::fiber::ThreadParams;
+
+struct Set {
+    const char* name;
+    ThreadParams<double, 3> params;
+};
+
+ThreadParams<double, 3> thread(std::array<double, 3> sigma_a, std::array<double, 3> alpha,
+                               std::array<double, 3> beta, std::array<double, 3> lambda) {
+    ThreadParams<double, 3> t;
+    t.sigma_a = loom::Spectrum<double, 3>(sigma_a[0], sigma_a[1], sigma_a[2]);
+    t.beta_m = alpha;
+    t.beta_n = beta;
+    t.scale.lambda = lambda;
+    return t;
+}
+
+std::vector<double> flatten(const ThreadParams<double, 3>& t) {
+    std::vector<double> x;
+    for (int k = 0; k < 3; ++k) x.push_back(t.sigma_a[k]);
+    for (double a : t.beta_m) x.push_back(a);
+    for (double b : t.beta_n) x.push_back(b);
+    for (double l : t.scale.lambda) x.push_back(l);
+    return x;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace loom;
+    int size = 128, clean_spp = 512, noisy_spp = 32, sets = 3;
+    std::string json_path;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        if (!std::strcmp(argv[i], "--size")) size = std::stoi(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--clean-spp")) clean_spp = std::stoi(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--noisy-spp")) noisy_spp = std::stoi(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--sets")) sets = std::stoi(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--json")) json_path = argv[i + 1];
+    }
+    const std::vector<Set> all = {
+        // scenes/thread_sim3d.json (fitted to the 3D simulation), dyed
+        {"sim3d-dyed", thread({0.15, 0.6, 1.4}, {0.375, 0.165, 0.239},
+                              {0.994, 0.804, 0.307}, {0.286, 0.279, 0.067})},
+        {"dark-glossy",
+         thread({1.5, 1.0, 0.5}, {0.15, 0.1, 0.2}, {0.5, 0.6, 0.3}, {0.35, 0.25, 0.1})},
+        {"bright-matte",
+         thread({0.05, 0.1, 0.3}, {0.5, 0.4, 0.45}, {0.9, 0.9, 0.6}, {0.2, 0.55, 0.1})},
+    };
+    const std::vector<std::string> names = inverse::parameter_names();
+    nlohmann::ordered_json report = nlohmann::json::array();
+    const inverse::StraightThread straight = inverse::synthetic_thread();
+    for (int s = 0; s < sets && s < int(all.size()); ++s) {
+        const Set& set = all[std::size_t(s)];
+        const render::Material material = render::FiberMaterial{
+            fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(set.params))};
+        inverse::Capture training;
+        training.thread = inverse::straight_thread_curves(straight);
+        training.thread_radius = straight.thread_radius;
+        inverse::Capture held_out = training;
+        training.photos = inverse::synthetic_views(size, false);
+        held_out.photos = inverse::synthetic_views(size, true);
+        for (const int spp : {clean_spp, noisy_spp}) {
+            inverse::render_photos(training, material, spp, 1000 * std::uint64_t(s));
+            Timer timer;
+            const inverse::InvertResult r = inverse::invert(training, {});
+            const double seconds = timer.seconds();
+            const std::vector<double> want = flatten(set.params), got = flatten(r.params);
+            nlohmann::ordered_json errors;
+            std::string line;
+            for (std::size_t i = 0; i < want.size(); ++i) {
+                const double e = std::abs(got[i] - want[i]) / want[i];
+                errors[names[i]] = e;
+                line += fmt::format(" {} {:.3f}->{:.3f} ({:.0f}%)", names[i], want[i],
+                                    got[i], 100 * e);
+            }
+            nlohmann::ordered_json views;
+            std::string held, train;
+            for (const auto* c : {&held_out, &training})
+                for (const inverse::Photo& p : c->photos) {
+                    const double d = inverse::appearance_difference(*c, p, r.params,
+                                                                    set.params, 256, 77);
+                    views[p.name] = d;
+                    (c == &held_out ? held : train) +=
+                        fmt::format(" {} {:.2f}%", p.name, 100 * d);
+                }
+            std::printf(
+                "%s, photos at %d spp: inverted in %.1f s, loss %.4g\n  held out:%s\n  "
+                "training:%s\n  parameters:%s\n",
+                set.name, spp, seconds, r.loss, held.c_str(), train.c_str(),
+                line.c_str());
+            std::fflush(stdout);
+            report.push_back({{"set", set.name},
+                              {"photo_spp", spp},
+                              {"seconds", seconds},
+                              {"loss", r.loss},
+                              {"relative_parameter_error", errors},
+                              {"appearance_difference", views}});
+        }
+    }
+    if (!json_path.empty()) std::ofstream(json_path) << report.dump(2) << "\n";
+    return 0;
+}

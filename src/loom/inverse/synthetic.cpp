@@ -1,0 +1,99 @@
+#include <cmath>
+
+#include <loom/inverse/replay.h>
+#include <loom/inverse/synthetic.h>
+#include <loom/render/camera.h>
+#include <loom/render/path_tracer.h>
+
+namespace loom::inverse {
+
+namespace {
+
+/// A point at \p distance from the origin in direction (azimuth, tilt) about the x axis.
+Eigen::Vector3d around_thread(double azimuth, double tilt, double distance) {
+    return distance
+           * Eigen::Vector3d(std::sin(tilt), std::cos(tilt) * std::sin(azimuth),
+                             std::cos(tilt) * std::cos(azimuth));
+}
+
+struct View {
+    const char* name;
+    double camera_azimuth, camera_tilt, light_azimuth, light_tilt;
+};
+
+}  // namespace
+
+StraightThread synthetic_thread() {
+    StraightThread t;
+    t.start = {-1.5, 0, 0};
+    t.end = {1.5, 0, 0};
+    t.thread_radius = 0.12;
+    t.pitch = 0.5;
+    return t;
+}
+
+std::vector<Photo> synthetic_views(int size, bool held_out) {
+    static constexpr View training[] = {
+        {"front", 0, 0, 0.5, 0.3},     {"left", -0.6, 0, 0.5, 0.3},
+        {"right", 0.6, 0, 0.5, 0.3},   {"below", 2.4, 0.6, 0.5, 0.3},
+        {"oblique", 0, 0.7, 0.5, 0.3}, {"backlit", 0, 0, Pi - 0.4, -0.2}};
+    static constexpr View unseen[] = {{"side-oblique", 1.2, 0.45, -0.8, 0.5},
+                                      {"back-oblique", 0.3, -0.5, Pi, 0.3}};
+    std::vector<Photo> photos;
+    const std::span<const View> views =
+        held_out ? std::span<const View>(unseen) : std::span<const View>(training);
+    for (const View& v : views) {
+        Photo p;
+        p.name = v.name;
+        const Eigen::Vector3d origin =
+            around_thread(v.camera_azimuth, v.camera_tilt, 2.5);
+        const Eigen::Vector3d up(0, std::cos(v.camera_azimuth),
+                                 -std::sin(v.camera_azimuth));
+        p.camera.to_world = render::look_at(origin, Eigen::Vector3d::Zero(), up);
+        p.camera.fov_deg = 14;
+        p.camera.width = p.camera.height = size;
+        const Eigen::Vector3d light = around_thread(v.light_azimuth, v.light_tilt, 3.5);
+        p.lights = {render::PointLight{
+                        {float(light.x()), float(light.y()), float(light.z())}, RGB(16)},
+                    render::ConstantLight{RGB(0.03f)}};
+        photos.push_back(std::move(p));
+    }
+    return photos;
+}
+
+void render_photos(Capture& capture, const render::Material& thread, int spp,
+                   std::uint64_t seed, int max_depth) {
+    render::Scene s;
+    s.materials.push_back(thread);
+    s.shapes.push_back({capture.thread, 0, RGB(0)});
+    s.spp = spp;
+    s.max_depth = max_depth;
+    for (std::size_t k = 0; k < capture.photos.size(); ++k) {
+        Photo& p = capture.photos[k];
+        s.camera = p.camera;
+        s.lights = p.lights;
+        p.image = render::render(s, {.seed = seed + k, .progress = false}).image;
+    }
+}
+
+double appearance_difference(const Capture& capture, const Photo& photo,
+                             const fiber::ThreadParams<double, 3>& a,
+                             const fiber::ThreadParams<double, 3>& b, int spp,
+                             std::uint64_t seed) {
+    const ReplayImage r = record_photo(capture, photo, b, {.spp = spp, .seed = seed});
+    const std::vector<Spectrum<double, 3>> ia = replay(r,
+                                                       fiber::ThreadBcsdf<double, 3>(a)),
+                                           ib = replay(r,
+                                                       fiber::ThreadBcsdf<double, 3>(b));
+    std::vector<bool> thread(ia.size(), false);  // pixels that see the thread
+    for (const ReplayRecord& rec : r.records) thread[rec.pixel] = true;
+    double diff = 0, norm = 0;
+    for (std::size_t i = 0; i < ia.size(); ++i)
+        for (int c = 0; c < 3 && thread[i]; ++c) {
+            diff += sqr(ia[i][c] - ib[i][c]);
+            norm += sqr(ib[i][c]);
+        }
+    return norm > 0 ? std::sqrt(diff / norm) : 0.0;
+}
+
+}  // namespace loom::inverse
