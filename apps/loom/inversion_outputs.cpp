@@ -21,7 +21,7 @@ std::vector<double> write_inversion_sheets(const inverse::Capture& capture,
     for (std::size_t k = 0; k < capture.photos.size(); ++k) {
         const inverse::Photo& photo = capture.photos[k];
         const inverse::ReplayImage r =
-            inverse::record_photo(capture, photo, params, {.spp = 16, .seed = 5000 + k});
+            inverse::record_photo(capture, photo, params, {.spp = 64, .seed = 5000 + k});
         const std::vector<Spectrum<float, 3>> img = inverse::replay(r, model);
         const int w = r.width, h = r.height;
         render::Image sheet(3 * w, h);
