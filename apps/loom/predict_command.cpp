@@ -223,7 +223,7 @@ void add_predict_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option(
         "--synthesize", a->synthesize,
-        "Instead: write a synthetic capture (4 rendered photos) into this directory");
+        "Instead: write a synthetic capture (6 training, 2 held-out photos) here");
     cmd->add_option("--photo-size", a->photo_size, "With --synthesize: the photos' size")
         ->capture_default_str();
     cmd->add_flag(
