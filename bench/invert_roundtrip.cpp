@@ -9,6 +9,7 @@
 // Prints, per set and noise level, each parameter's relative error, the inverted thread's
 // appearance difference from the true one in the two held-out views and the six training
 // views (common-sample replays at 256 spp, all bounces), and the inversion's time.
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -73,17 +74,12 @@ int main(int argc, char** argv) {
     };
     const std::vector<std::string> names = inverse::parameter_names();
     nlohmann::ordered_json report = nlohmann::json::array();
-    const inverse::StraightThread straight = inverse::synthetic_thread();
     for (int s = 0; s < sets && s < int(all.size()); ++s) {
         const Set& set = all[std::size_t(s)];
         const render::Material material = render::FiberMaterial{
             fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(set.params))};
-        inverse::Capture training;
-        training.thread = inverse::straight_thread_curves(straight);
-        training.thread_radius = straight.thread_radius;
-        inverse::Capture held_out = training;
-        training.photos = inverse::synthetic_views(size, false);
-        held_out.photos = inverse::synthetic_views(size, true);
+        inverse::Capture training = inverse::synthetic_capture(size, false);
+        const inverse::Capture held_out = inverse::synthetic_capture(size, true);
         for (const int spp : {clean_spp, noisy_spp}) {
             inverse::render_photos(training, material, spp, 1000 * std::uint64_t(s));
             Timer timer;
@@ -100,7 +96,8 @@ int main(int argc, char** argv) {
             }
             nlohmann::ordered_json views;
             std::string held, train;
-            for (const auto* c : {&held_out, &training})
+            for (const inverse::Capture* c :
+                 std::array<const inverse::Capture*, 2>{&held_out, &training})
                 for (const inverse::Photo& p : c->photos) {
                     const double d = inverse::appearance_difference(*c, p, r.params,
                                                                     set.params, 256, 77);

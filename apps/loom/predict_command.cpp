@@ -60,15 +60,11 @@ void synthesize(const fs::path& dir, int size, bool chiang) {
         chiang ? render::FiberMaterial{fiber::ChiangBcsdf<Float, 3>(fiber_params)}
                : render::FiberMaterial{
                    fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(truth))};
-    const inverse::StraightThread t = inverse::synthetic_thread();
     for (const bool held_out : {false, true}) {
-        inverse::Capture c;
-        c.thread = inverse::straight_thread_curves(t);
-        c.thread_radius = t.thread_radius;
-        c.photos = inverse::synthetic_views(size, held_out);
+        inverse::Capture c = inverse::synthetic_capture(size, held_out);
         render_photos(c, material, 256, held_out ? 100 : 0);
         const fs::path file = dir / (held_out ? "heldout.json" : "capture.json");
-        io::write_capture_file(file, c, t);
+        io::write_capture_file(file, c, inverse::synthetic_thread());
         spdlog::info("wrote {} photos to {}", c.photos.size(), file.string());
     }
     if (!chiang)  // a thread BCSDF: the parameters an inversion should find

@@ -8,15 +8,6 @@
 namespace loom::inverse {
 namespace {
 
-Capture synthetic_capture(int size, bool held_out) {
-    const StraightThread t = synthetic_thread();
-    Capture c;
-    c.thread = straight_thread_curves(t);
-    c.thread_radius = t.thread_radius;
-    c.photos = synthetic_views(size, held_out);
-    return c;
-}
-
 // Every view, training or held out, sees the thread lit: a good part of its pixels
 // record light scattered by the thread.
 TEST(Synthetic, EveryViewSeesTheLitThread) {

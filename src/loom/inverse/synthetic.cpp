@@ -61,6 +61,15 @@ std::vector<Photo> synthetic_views(int size, bool held_out) {
     return photos;
 }
 
+Capture synthetic_capture(int size, bool held_out) {
+    const StraightThread t = synthetic_thread();
+    Capture c;
+    c.thread = straight_thread_curves(t);
+    c.thread_radius = t.thread_radius;
+    c.photos = synthetic_views(size, held_out);
+    return c;
+}
+
 void render_photos(Capture& capture, const render::Material& thread, int spp,
                    std::uint64_t seed, int max_depth) {
     render::Scene s;

@@ -22,6 +22,9 @@ StraightThread synthetic_thread();
 /// back-oblique) are seen from and lit from directions none of those has.
 std::vector<Photo> synthetic_views(int size, bool held_out);
 
+/// The capture of synthetic_thread() in synthetic_views(\p size, \p held_out).
+Capture synthetic_capture(int size, bool held_out);
+
 /// Renders every photo's image of \p capture with the path tracer (all bounces up to
 /// \p max_depth, Mitsuba's meaning), its plies of material \p thread; photo k from
 /// stream seed + k.
