@@ -4,7 +4,7 @@
 // (--noisy-spp, default 32), inverted from the default initial values, and compared:
 //
 //   build/bench/invert_roundtrip [--size N] [--clean-spp S] [--noisy-spp S] [--sets K]
-//                                [--json FILE]
+//                                [--set NAME] [--json FILE]
 //
 // Prints, per set and noise level, each parameter's relative error, the inverted thread's
 // appearance difference from the true one in the two held-out views and the six training
@@ -55,13 +55,14 @@ std::vector<double> flatten(const ThreadParams<double, 3>& t) {
 int main(int argc, char** argv) {
     using namespace loom;
     int size = 128, clean_spp = 512, noisy_spp = 32, sets = 3;
-    std::string json_path;
+    std::string json_path, only;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--size")) size = std::stoi(argv[i + 1]);
         if (!std::strcmp(argv[i], "--clean-spp")) clean_spp = std::stoi(argv[i + 1]);
         if (!std::strcmp(argv[i], "--noisy-spp")) noisy_spp = std::stoi(argv[i + 1]);
         if (!std::strcmp(argv[i], "--sets")) sets = std::stoi(argv[i + 1]);
         if (!std::strcmp(argv[i], "--json")) json_path = argv[i + 1];
+        if (!std::strcmp(argv[i], "--set")) only = argv[i + 1];
     }
     const std::vector<Set> all = {
         // scenes/thread_sim3d.json (fitted to the 3D simulation), dyed
@@ -76,6 +77,7 @@ int main(int argc, char** argv) {
     nlohmann::ordered_json report = nlohmann::json::array();
     for (int s = 0; s < sets && s < int(all.size()); ++s) {
         const Set& set = all[std::size_t(s)];
+        if (!only.empty() && only != set.name) continue;
         const render::Material material = render::FiberMaterial{
             fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(set.params))};
         inverse::Capture training = inverse::synthetic_capture(size, false);

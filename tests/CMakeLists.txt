@@ -81,5 +81,5 @@ endforeach()
 
 loom_test_suite(fit_tests LABEL fast
     SOURCES fit/adam_test.cpp fit/azimuthal_curve_test.cpp fit/fitter_test.cpp
-            fit/models_test.cpp fit/parameters_test.cpp
+            fit/levenberg_marquardt_test.cpp fit/models_test.cpp fit/parameters_test.cpp
     LIBS loom_fit loom_sim2d)

@@ -25,6 +25,7 @@ namespace {
 struct InvertArgs {
     std::string capture, out = "thread.json", sheets, loss_plot;
     int iterations = 0;  ///< 0: the default stages
+    int refinements = inverse::InvertOptions{}.stages.back().refinements;
     int scatterings = inverse::InvertOptions{}.vertices;
     std::string scale = "constant";
     std::int64_t seed = 0;
@@ -51,6 +52,8 @@ void run(const InvertArgs& a) {
     require(a.iterations >= 0 && a.iterations <= 100000,
             "--iterations must be in [0, 100000]", "command line");
     require(a.seed >= 0, "--seed must be >= 0", "command line");
+    require(a.refinements >= 0 && a.refinements <= 1000,
+            "--refinements must be in [0, 1000]", "command line");
     const inverse::Capture capture = io::read_capture_file(a.capture);
     inverse::InvertOptions options;
     options.seed = std::uint64_t(a.seed);
@@ -58,13 +61,14 @@ void run(const InvertArgs& a) {
     options.scale = a.scale == "eq5" ? fiber::ScaleForm::Eq5 : fiber::ScaleForm::Constant;
     if (a.iterations > 0)
         for (inverse::InvertStage& s : options.stages) s.iterations = a.iterations;
+    options.stages.back().refinements = a.refinements;
     InterruptGuard interrupt;
     options.stop = &interrupt.flag();
-    options.progress = [](int stage, int iteration, double loss,
-                          const fiber::ThreadParams<double, 3>& t) {
-        if (iteration % 25 == 0)
-            spdlog::info("stage {} iteration {}: loss {:.5g}; {}", stage + 1, iteration,
-                         loss, describe(t));
+    options.progress = [](const inverse::InvertStep& step) {
+        if (step.refinement || step.iteration % 25 == 0)
+            spdlog::info("stage {} {} {}: loss {:.5g}; {}", step.stage + 1,
+                         step.refinement ? "refinement" : "iteration", step.iteration,
+                         step.loss, describe(step.params));
     };
     spdlog::info("{}: {} photos; inverting {} parameters", a.capture,
                  capture.photos.size(), inverse::parameter_names(options.scale).size());
@@ -105,6 +109,9 @@ void add_invert_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--iterations", a->iterations,
                     "Adam iterations per coarse-to-fine stage (default: 150, 100, 30)");
+    cmd->add_option("--refinements", a->refinements,
+                    "Levenberg-Marquardt evaluations after Adam in the last stage")
+        ->capture_default_str();
     cmd->add_option("--seed", a->seed, "Seed of the replayed sampling")
         ->capture_default_str();
     cmd->add_option("--scatterings", a->scatterings,

@@ -108,11 +108,11 @@ void run(const PredictArgs& a) {
     inverse::InvertOptions options;
     InterruptGuard interrupt;
     options.stop = &interrupt.flag();
-    options.progress = [](int stage, int it, double loss,
-                          const fiber::ThreadParams<double, 3>&) {
-        if (it % 50 == 0)
-            spdlog::info("invert: stage {} iteration {}: loss {:.5g}", stage + 1, it,
-                         loss);
+    options.progress = [](const inverse::InvertStep& step) {
+        if (step.refinement || step.iteration % 50 == 0)
+            spdlog::info("invert: stage {} {} {}: loss {:.5g}", step.stage + 1,
+                         step.refinement ? "refinement" : "iteration", step.iteration,
+                         step.loss);
     };
     Timer timer;
     const inverse::InvertResult r = inverse::invert(capture, options);

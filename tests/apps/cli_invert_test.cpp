@@ -32,8 +32,9 @@ protected:
 
 TEST_F(InvertCli, WritesAValidThreadFileWithItsLoss) {
     const std::string out = (dir / "thread.json").string();
-    const auto r = run_loom("invert " + k_capture + " --iterations 8 -q --out " + out
-                            + " --sheets " + (dir / "sheets").string());
+    const auto r =
+        run_loom("invert " + k_capture + " --iterations 8 --refinements 2 -q --out " + out
+                 + " --sheets " + (dir / "sheets").string());
     ASSERT_EQ(r.exit_code, 0) << r.err;
     // One photo | render | difference sheet per photo, three photos wide.
     const loom::render::Image sheet =
@@ -55,6 +56,8 @@ TEST_F(InvertCli, BadCapturesGiveOneLine) {
                           "/no/such/capture.json");
     expect_one_line_error(run_loom("invert " + k_capture + " --iterations -3 -q"),
                           "iterations");
+    expect_one_line_error(run_loom("invert " + k_capture + " --refinements 5000 -q"),
+                          "refinements");
 }
 
 }  // namespace

@@ -68,6 +68,25 @@ TEST(Invert, RecoversKnownParametersFromSyntheticPhotos) {
         }
 }
 
+// Where the photos replay exactly (loss 0 at the truth) Levenberg-Marquardt steps after
+// a short Adam run go down the sigma_a-lambda valley to its end: every parameter comes
+// back by itself, not only the products of the test above.
+TEST(Invert, RefinementFollowsTheAbsorptionValleyToTheTruth) {
+    const fiber::ThreadParams<double, 3> t = truth();
+    const Capture c = synthetic_capture(t, 24, 8);
+    InvertOptions options;
+    options.stages = {{0, 8, 150, 20}};
+    options.vertices = 1;
+    const InvertResult r = invert(c, options);
+    ASSERT_TRUE(r.complete);
+    EXPECT_LT(r.loss, 1e-8 * r.losses.front()) << r.iterations << " evaluations";
+    for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(r.params.sigma_a[k], t.sigma_a[k], 0.01 * t.sigma_a[k]) << k;
+    for (std::size_t p = 0; p < 3; ++p)
+        EXPECT_NEAR(r.params.scale.lambda[p], t.scale.lambda[p], 0.01 * t.scale.lambda[p])
+            << "lambda_" << p;
+}
+
 // With independent noise in the photos (rendered at other seeds), the inversion still
 // reaches the noise floor: its loss is no more than twice the loss of the true
 // parameters under the same sampling.
@@ -90,7 +109,7 @@ TEST(Invert, StopKeepsTheBestParameters) {
     options.stages = {{0, 4, 500}};
     options.stop = &stop;
     int calls = 0;
-    options.progress = [&](int, int, double, const fiber::ThreadParams<double, 3>&) {
+    options.progress = [&](const InvertStep&) {
         if (++calls == 20) stop = true;
     };
     const InvertResult r = invert(c, options);

@@ -2,6 +2,7 @@ add_library(loom_fit STATIC
     adam.cpp             adam.h
     azimuthal_curve.cpp  azimuthal_curve.h
     fitter.cpp           fitter.h
+    levenberg_marquardt.cpp levenberg_marquardt.h
     models.cpp           models.h
     parameters.cpp       parameters.h
 )

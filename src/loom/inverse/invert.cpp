@@ -1,3 +1,4 @@
+#include <Eigen/Dense>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -5,6 +6,7 @@
 #include <loom/core/error.h>
 #include <loom/core/parallel.h>
 #include <loom/fit/adam.h>
+#include <loom/fit/levenberg_marquardt.h>
 #include <loom/fit/parameters.h>
 #include <loom/inverse/invert.h>
 #include <loom/inverse/replay.h>
@@ -166,6 +168,32 @@ T target_loss(const Target& t, const fiber::ThreadParams<T, 3>& params) {
     return sum / T(t.norm);
 }
 
+/// The Gauss-Newton normal equations of target_loss() in the N unconstrained variables
+/// (the Dual derivatives of \p params): residuals (render - photo) / sqrt(norm).
+template <int N>
+fit::NormalEquations target_normal_equations(
+    const Target& t, const fiber::ThreadParams<Dual<N>, 3>& params) {
+    const std::vector<Spectrum<Dual<N>, 3>> img =
+        replay(t.replay, fiber::ThreadBcsdf<Dual<N>, 3>(params));
+    Eigen::Matrix<double, N, N> jtj = Eigen::Matrix<double, N, N>::Zero();
+    Eigen::Vector<double, N> jtr = Eigen::Vector<double, N>::Zero();
+    double loss = 0;
+    const double scale = 1 / std::sqrt(t.norm);
+    for (std::size_t i = 0; i < img.size(); ++i) {
+        if (t.mask[i] == 0) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double r = (img[i][c].value() - double(t.pixels[i][c])) * scale;
+            Eigen::Vector<double, N> j;
+            for (int k = 0; k < N; ++k) j[k] = img[i][c].derivatives()[k] * scale;
+            loss += r * r;
+            jtr += r * j;
+            jtj.noalias() += j * j.transpose();
+        }
+    }
+    return {loss, std::vector<double>(jtj.data(), jtj.data() + N * N),
+            std::vector<double>(jtr.data(), jtr.data() + N)};
+}
+
 /// The capture's photos recorded for replay, photo i from streams of seed + 977 i.
 std::vector<Target> make_targets(const Capture& capture,
                                  const fiber::ThreadParams<double, 3>& proposal,
@@ -220,7 +248,8 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
         result.losses.push_back(loss.value());
         if (options.progress) {
             const std::vector<double> uv(u.begin(), u.end());
-            options.progress(index, iteration, loss.value(), params_at(specs, uv, base));
+            options.progress(
+                {index, iteration, false, loss.value(), params_at(specs, uv, base)});
         }
         ++iteration;
         return loss.value();
@@ -228,10 +257,47 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
     fit::AdamOptions adam;
     adam.max_iterations = stage.iterations;
     adam.patience = 30;
-    const fit::AdamResult r = fit::minimize_adam(objective, u0, rates, adam);
+    fit::AdamResult r = fit::minimize_adam(objective, u0, rates, adam);
+    if (stopped) r.u = best_u, r.loss = best_loss;
+    if (!stopped && stage.refinements > 0) {
+        fit::LeastSquares least_squares = [&](std::span<const double> u) {
+            std::vector<D> du;
+            for (int i = 0; i < N; ++i)
+                du.push_back(make_variable<N>(u[std::size_t(i)], i));
+            const fiber::ThreadParams<D, 3> p = params_at(specs, du, base);
+            std::vector<fit::NormalEquations> parts(targets.size());
+            parallel_for(targets.size(), [&](std::uint64_t i) {
+                parts[i] = target_normal_equations<N>(targets[i], p);
+            });
+            fit::NormalEquations sum = parts.front();
+            for (std::size_t i = 1; i < parts.size(); ++i) {
+                sum.loss += parts[i].loss;
+                for (std::size_t k = 0; k < sum.jtj.size(); ++k)
+                    sum.jtj[k] += parts[i].jtj[k];
+                for (std::size_t k = 0; k < sum.jtr.size(); ++k)
+                    sum.jtr[k] += parts[i].jtr[k];
+            }
+            result.losses.push_back(sum.loss);
+            if (options.progress) {
+                const std::vector<double> uv(u.begin(), u.end());
+                options.progress(
+                    {index, iteration, true, sum.loss, params_at(specs, uv, base)});
+            }
+            ++iteration;
+            return sum;
+        };
+        fit::LevenbergMarquardtOptions lm;
+        lm.max_evaluations = stage.refinements;
+        lm.stop = [&] { return options.stop && options.stop->load(); };
+        // Starts with an evaluation at r.u: its best is never worse than Adam's.
+        const fit::LevenbergMarquardtResult polished =
+            fit::minimize_levenberg_marquardt(least_squares, r.u, lm);
+        stopped = lm.stop();
+        if (polished.loss < r.loss) r.u = polished.u, r.loss = polished.loss;
+    }
     result.iterations += iteration;
-    result.params = params_at(specs, stopped ? best_u : r.u, base);
-    result.loss = stopped ? best_loss : r.loss;
+    result.params = params_at(specs, r.u, base);
+    result.loss = r.loss;
     result.complete = !stopped;
 }
 

@@ -22,8 +22,20 @@ struct InvertStage {
     /// that divides both their sides and leaves at least this many pixels (0: full
     /// resolution). The cost of a stage is then that of its size, whatever the photos'.
     int size = 0;
-    int spp = 16;  ///< replay samples per rendered pixel
-    int iterations = 100;
+    int spp = 16;          ///< replay samples per rendered pixel
+    int iterations = 100;  ///< Adam's at most
+    /// Levenberg-Marquardt evaluations after Adam, at most: Gauss-Newton steps follow
+    /// the curved valleys (sigma_a against the lambdas) that Adam crawls along.
+    int refinements = 0;
+};
+
+/// One evaluation of the loss, as reported to InvertOptions::progress.
+struct InvertStep {
+    int stage = 0;
+    int iteration = 0;        ///< counts Adam's iterations, then the refinement's
+    bool refinement = false;  ///< a Levenberg-Marquardt evaluation (InvertStage)
+    double loss = 0;
+    fiber::ThreadParams<double, 3> params;  ///< where it was evaluated
 };
 
 struct InvertOptions {
@@ -31,7 +43,7 @@ struct InvertOptions {
     /// Many samples per rendered pixel, most in the last stage: the renders' variance
     /// adds to the loss and blurs its minimum along the directions the photos barely
     /// determine (docs/inversion.md).
-    std::vector<InvertStage> stages = {{32, 32, 150}, {64, 32, 100}, {64, 128, 30}};
+    std::vector<InvertStage> stages = {{32, 32, 150}, {64, 32, 100}, {64, 128, 30, 12}};
     /// The starting point: the thread BCSDF's defaults with sigma_a 0.5 (a bounded
     /// parameter that starts on its bound cannot leave it: its map is flat there).
     fiber::ThreadParams<double, 3> initial = default_initial();
@@ -41,8 +53,7 @@ struct InvertOptions {
     int vertices = 3;  ///< scattering events on the thread per replayed path (replay.h)
     std::uint64_t seed = 0;
     const std::atomic<bool>* stop = nullptr;  ///< keeps the best parameters so far
-    /// Called after every iteration: stage, iteration, loss, current parameters.
-    std::function<void(int, int, double, const fiber::ThreadParams<double, 3>&)> progress;
+    std::function<void(const InvertStep&)> progress;  ///< after every evaluation
 };
 
 struct InvertResult {
