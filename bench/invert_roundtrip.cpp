@@ -4,11 +4,13 @@
 // (--noisy-spp, default 32), inverted from the default initial values, and compared:
 //
 //   build/bench/invert_roundtrip [--size N] [--clean-spp S] [--noisy-spp S] [--sets K]
-//                                [--set NAME] [--json FILE]
+//                                [--set NAME] [--scatterings N] [--json FILE]
 //
 // Prints, per set and noise level, each parameter's relative error, the inverted thread's
 // appearance difference from the true one in the two held-out views and the six training
-// views (common-sample replays at 256 spp, all bounces), and the inversion's time.
+// views (common-sample replays at 256 spp, up to 8 scattering events), and the
+// inversion's time; at the end, docs/inversion.md's table (markdown). --noisy-spp 0
+// skips the noisy photos; --scatterings sets the inversion's replay depth (default 6).
 #include <array>
 #include <cstdio>
 #include <cstring>
@@ -55,6 +57,7 @@ std::vector<double> flatten(const ThreadParams<double, 3>& t) {
 int main(int argc, char** argv) {
     using namespace loom;
     int size = 128, clean_spp = 512, noisy_spp = 32, sets = 3;
+    loom::inverse::InvertOptions options;
     std::string json_path, only;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--size")) size = std::stoi(argv[i + 1]);
@@ -63,6 +66,8 @@ int main(int argc, char** argv) {
         if (!std::strcmp(argv[i], "--sets")) sets = std::stoi(argv[i + 1]);
         if (!std::strcmp(argv[i], "--json")) json_path = argv[i + 1];
         if (!std::strcmp(argv[i], "--set")) only = argv[i + 1];
+        if (!std::strcmp(argv[i], "--scatterings"))
+            options.vertices = std::stoi(argv[i + 1]);
     }
     const std::vector<Set> all = {
         // scenes/thread_sim3d.json (fitted to the 3D simulation), dyed
@@ -75,6 +80,7 @@ int main(int argc, char** argv) {
     };
     const std::vector<std::string> names = inverse::parameter_names();
     nlohmann::ordered_json report = nlohmann::json::array();
+    std::string table;  // markdown, one row per inversion
     for (int s = 0; s < sets && s < int(all.size()); ++s) {
         const Set& set = all[std::size_t(s)];
         if (!only.empty() && only != set.name) continue;
@@ -83,9 +89,10 @@ int main(int argc, char** argv) {
         inverse::Capture training = inverse::synthetic_capture(size, false);
         const inverse::Capture held_out = inverse::synthetic_capture(size, true);
         for (const int spp : {clean_spp, noisy_spp}) {
+            if (spp <= 0) continue;
             inverse::render_photos(training, material, spp, 1000 * std::uint64_t(s));
             Timer timer;
-            const inverse::InvertResult r = inverse::invert(training, {});
+            const inverse::InvertResult r = inverse::invert(training, options);
             const double seconds = timer.seconds();
             const std::vector<double> want = flatten(set.params), got = flatten(r.params);
             nlohmann::ordered_json errors;
@@ -107,6 +114,25 @@ int main(int argc, char** argv) {
                     (c == &held_out ? held : train) +=
                         fmt::format(" {} {:.2f}%", p.name, 100 * d);
                 }
+            // The row of docs/inversion.md's table: the largest error per group.
+            auto worst = [&](std::size_t from, std::size_t to) {
+                double e = 0;
+                for (std::size_t i = from; i < to; ++i)
+                    e = std::max(e, errors[names[i]].get<double>());
+                return 100 * e;
+            };
+            double train_lo = Infinity, train_hi = 0;
+            for (const inverse::Photo& p : training.photos) {
+                train_lo = std::min(train_lo, 100 * views[p.name].get<double>());
+                train_hi = std::max(train_hi, 100 * views[p.name].get<double>());
+            }
+            table += fmt::format(
+                "| {} | {} spp | {:.2f} % | {:.2f} % | {:.2f}–{:.2f} % | σa ≤ {:.0f} %, "
+                "α β "
+                "≤ {:.0f} %, λ ≤ {:.0f} % | {:.0f} s |\n",
+                set.name, spp, 100 * views[held_out.photos[0].name].get<double>(),
+                100 * views[held_out.photos[1].name].get<double>(), train_lo, train_hi,
+                worst(0, 3), worst(3, 9), worst(9, 12), seconds);
             std::printf(
                 "%s, photos at %d spp: inverted in %.1f s, loss %.4g\n  held out:%s\n  "
                 "training:%s\n  parameters:%s\n",
@@ -121,6 +147,11 @@ int main(int argc, char** argv) {
                               {"appearance_difference", views}});
         }
     }
+    std::printf(
+        "\n| thread | photos | held out: %s | %s | training views | parameters off "
+        "by | inversion |\n|---|---|---|---|---|---|---|\n%s",
+        inverse::synthetic_views(size, true)[0].name.c_str(),
+        inverse::synthetic_views(size, true)[1].name.c_str(), table.c_str());
     if (!json_path.empty()) std::ofstream(json_path) << report.dump(2) << "\n";
     return 0;
 }

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The loss curve of an inversion: loss.py OUT.png LOSSES.json (a {"losses": [...]} file
-that `loom invert --loss-plot` writes), log scale, one point per Adam iteration."""
+that `loom invert --loss-plot` writes), log scale, one point per evaluation (Adam's
+iterations, then the last stage's Levenberg-Marquardt steps)."""
 
 import json
 import sys
@@ -21,7 +22,7 @@ def plot(out: str, path: str) -> None:
         raise pc.PlotError(f"{path}: the losses must be positive numbers")
     fig, ax = plt.subplots(figsize=(6, 3.6))
     ax.semilogy(range(len(losses)), losses, color="tab:blue", linewidth=1.2)
-    ax.set_xlabel("iteration (all coarse-to-fine stages)")
+    ax.set_xlabel("evaluation (all coarse-to-fine stages)")
     ax.set_ylabel("relative L2 loss")
     ax.set_title(f"Inversion: loss {losses[0]:.3g} → {min(losses):.3g}", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)

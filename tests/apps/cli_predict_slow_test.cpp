@@ -34,7 +34,7 @@ TEST(PredictCli, InvertsWeavesAndRendersTheDefaultCapture) {
         report["held_out"]["appearance_difference_from_truth"];
     ASSERT_EQ(held_out.size(), 2u);
     for (const auto& [view, difference] : held_out.items())
-        EXPECT_LT(difference.get<double>(), 0.025) << view;
+        EXPECT_LT(difference.get<double>(), 0.02) << view;
     std::filesystem::remove_all(dir);
 }
 

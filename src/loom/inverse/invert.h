@@ -50,7 +50,9 @@ struct InvertOptions {
     /// The scale factors inverted: three constants, or eq. 5's seven coefficients (from
     /// the initial lambdas if those are constants).
     fiber::ScaleForm scale = fiber::ScaleForm::Constant;
-    int vertices = 3;  ///< scattering events on the thread per replayed path (replay.h)
+    /// Scattering events on the thread per replayed path (replay.h): a bright thread
+    /// sends a few percent of its light through more than three.
+    int vertices = 6;
     std::uint64_t seed = 0;
     const std::atomic<bool>* stop = nullptr;  ///< keeps the best parameters so far
     std::function<void(const InvertStep&)> progress;  ///< after every evaluation

@@ -35,7 +35,7 @@ struct ReplaySettings {
     int downsample = 1;  ///< photo pixels per rendered pixel along each side
     /// Scattering events on the thread per path: 1 is direct lighting, more adds the
     /// light the plies scatter onto each other (one bounce direction per vertex).
-    int vertices = 3;
+    int vertices = 6;
 };
 
 /// \brief A photo's render with its sampling held fixed (path replay): everything that

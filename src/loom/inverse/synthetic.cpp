@@ -89,7 +89,8 @@ double appearance_difference(const Capture& capture, const Photo& photo,
                              const fiber::ThreadParams<double, 3>& a,
                              const fiber::ThreadParams<double, 3>& b, int spp,
                              std::uint64_t seed) {
-    const ReplayImage r = record_photo(capture, photo, b, {.spp = spp, .seed = seed});
+    const ReplayImage r = record_photo(
+        capture, photo, b, {.spp = spp, .seed = seed, .vertices = k_max_replay_vertices});
     const std::vector<Spectrum<double, 3>> ia = replay(r,
                                                        fiber::ThreadBcsdf<double, 3>(a)),
                                            ib = replay(r,

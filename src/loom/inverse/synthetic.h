@@ -34,8 +34,9 @@ void render_photos(Capture& capture, const render::Material& thread, int spp,
 /// \brief The relative RMS difference sqrt(sum |a - b|^2 / sum |b|^2), over the pixels
 /// that see the thread, between \p photo
 /// rendered with thread parameters \p a and with \p b, under common samples (one path
-/// replay, spp per pixel, evaluated twice): the noise of the renders mostly cancels, so
-/// the figure measures how differently the two threads look.
+/// replay, spp per pixel, evaluated twice, with up to k_max_replay_vertices scattering
+/// events on the thread): the noise of the renders mostly cancels, so the figure
+/// measures how differently the two threads look.
 double appearance_difference(const Capture& capture, const Photo& photo,
                              const fiber::ThreadParams<double, 3>& a,
                              const fiber::ThreadParams<double, 3>& b, int spp,
