@@ -26,8 +26,9 @@ TEST(Synthetic, EveryViewSeesTheLitThread) {
 }
 
 // The appearance difference of two threads under common samples: 0 for the same thread;
-// with every lambda 10 % larger, light scattered once is 10 % brighter, twice 21 %, three
-// times (the replay's most) 33 %: the difference lies between 10 % and 13.3 %.
+// with every lambda 10 % larger, light scattered once is 10 % brighter, twice 21 %, k
+// times 1.1^k - 1: the difference lies between 10 % and 1.1^8 - 1 (8 events at most), and
+// close to the bottom, most light having scattered once.
 TEST(Synthetic, AppearanceDifferenceMeasuresHowDifferentThreadsLook) {
     const Capture c = synthetic_capture(24, false);
     fiber::ThreadParams<double, 3> a;
@@ -37,7 +38,8 @@ TEST(Synthetic, AppearanceDifferenceMeasuresHowDifferentThreadsLook) {
     EXPECT_EQ(appearance_difference(c, c.photos[0], a, a, 8, 1), 0.0);
     const double d = appearance_difference(c, c.photos[0], b, a, 8, 1);
     EXPECT_GT(d, 0.1);
-    EXPECT_LT(d, 0.133);
+    EXPECT_LT(d, std::pow(1.1, k_max_replay_vertices) - 1);
+    EXPECT_LT(d, 0.15);
 }
 
 }  // namespace

@@ -224,6 +224,21 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
     bool stopped = false;
     std::vector<double> best_u = u0;
     double best_loss = Infinity;
+    // The parameters at u with d/du, and the bookkeeping after each evaluation.
+    auto dual_params = [&](std::span<const double> u) {
+        std::vector<D> du;
+        for (int i = 0; i < N; ++i) du.push_back(make_variable<N>(u[std::size_t(i)], i));
+        return params_at(specs, du, base);
+    };
+    auto evaluated = [&](std::span<const double> u, double loss, bool refinement) {
+        result.losses.push_back(loss);
+        if (options.progress) {
+            const std::vector<double> uv(u.begin(), u.end());
+            options.progress(
+                {index, iteration, refinement, loss, params_at(specs, uv, base)});
+        }
+        ++iteration;
+    };
     fit::Objective objective = [&](std::span<const double> u, std::span<double> grad) {
         // After a stop request Adam sees a flat objective and ends on its plateau test.
         if (stopped || (options.stop && options.stop->load())) {
@@ -231,9 +246,7 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
             std::fill(grad.begin(), grad.end(), 0.0);
             return best_loss;
         }
-        std::vector<D> du;
-        for (int i = 0; i < N; ++i) du.push_back(make_variable<N>(u[std::size_t(i)], i));
-        const fiber::ThreadParams<D, 3> p = params_at(specs, du, base);
+        const fiber::ThreadParams<D, 3> p = dual_params(u);
         // The photos in parallel, summed in their order (the same at any thread count).
         std::vector<D> losses(targets.size());
         parallel_for(targets.size(),
@@ -245,13 +258,7 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
             best_loss = loss.value();
             best_u.assign(u.begin(), u.end());
         }
-        result.losses.push_back(loss.value());
-        if (options.progress) {
-            const std::vector<double> uv(u.begin(), u.end());
-            options.progress(
-                {index, iteration, false, loss.value(), params_at(specs, uv, base)});
-        }
-        ++iteration;
+        evaluated(u, loss.value(), false);
         return loss.value();
     };
     fit::AdamOptions adam;
@@ -261,10 +268,7 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
     if (stopped) r.u = best_u, r.loss = best_loss;
     if (!stopped && stage.refinements > 0) {
         fit::LeastSquares least_squares = [&](std::span<const double> u) {
-            std::vector<D> du;
-            for (int i = 0; i < N; ++i)
-                du.push_back(make_variable<N>(u[std::size_t(i)], i));
-            const fiber::ThreadParams<D, 3> p = params_at(specs, du, base);
+            const fiber::ThreadParams<D, 3> p = dual_params(u);
             std::vector<fit::NormalEquations> parts(targets.size());
             parallel_for(targets.size(), [&](std::uint64_t i) {
                 parts[i] = target_normal_equations<N>(targets[i], p);
@@ -277,13 +281,7 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
                 for (std::size_t k = 0; k < sum.jtr.size(); ++k)
                     sum.jtr[k] += parts[i].jtr[k];
             }
-            result.losses.push_back(sum.loss);
-            if (options.progress) {
-                const std::vector<double> uv(u.begin(), u.end());
-                options.progress(
-                    {index, iteration, true, sum.loss, params_at(specs, uv, base)});
-            }
-            ++iteration;
+            evaluated(u, sum.loss, true);
             return sum;
         };
         fit::LevenbergMarquardtOptions lm;
