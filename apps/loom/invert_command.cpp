@@ -1,5 +1,6 @@
 // loom invert: thread BCSDF parameters from photographs of a thread (loom.capture/1).
 
+#include <filesystem>
 #include <memory>
 
 #include <fmt/format.h>
@@ -55,6 +56,14 @@ void run(const InvertArgs& a) {
     require(a.refinements >= 0 && a.refinements <= 1000,
             "--refinements must be in [0, 1000]", "command line");
     const inverse::Capture capture = io::read_capture_file(a.capture);
+    // The result's directory before the minutes of inversion, not after them.
+    const std::filesystem::path out_dir = std::filesystem::path(a.out).parent_path();
+    std::error_code ec;
+    if (!out_dir.empty()) std::filesystem::create_directories(out_dir, ec);
+    require(!ec,
+            fmt::format("cannot create the directory of --out: {} ({})", out_dir.string(),
+                        ec.message()),
+            "command line");
     inverse::InvertOptions options;
     options.seed = std::uint64_t(a.seed);
     options.vertices = a.scatterings;

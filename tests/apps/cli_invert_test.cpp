@@ -31,7 +31,8 @@ protected:
 };
 
 TEST_F(InvertCli, WritesAValidThreadFileWithItsLoss) {
-    const std::string out = (dir / "thread.json").string();
+    // --out in a directory that does not exist yet: it is made before the inversion.
+    const std::string out = (dir / "results" / "thread.json").string();
     const auto r =
         run_loom("invert " + k_capture + " --iterations 8 --refinements 2 -q --out " + out
                  + " --sheets " + (dir / "sheets").string());
@@ -58,6 +59,10 @@ TEST_F(InvertCli, BadCapturesGiveOneLine) {
                           "iterations");
     expect_one_line_error(run_loom("invert " + k_capture + " --refinements 5000 -q"),
                           "refinements");
+    std::ofstream(dir / "file") << "";  // --out under a file: refused before inverting
+    expect_one_line_error(run_loom("invert " + k_capture + " -q --out "
+                                   + (dir / "file" / "t.json").string()),
+                          "--out");
 }
 
 }  // namespace
