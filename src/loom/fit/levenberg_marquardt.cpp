@@ -1,5 +1,7 @@
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <loom/core/error.h>
 #include <loom/fit/levenberg_marquardt.h>
