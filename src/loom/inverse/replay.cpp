@@ -76,7 +76,7 @@ struct PathRecorder {
                 } else if (at_infinity && bounce) {
                     const float pl = emitters.environment_pdf(l->wi) * float(lights),
                                 q = proposal_pdf(h, wo, wi);
-                    li = l->radiance * (pl / (sqr(pl) + sqr(q)));
+                    li = l->radiance * (power_heuristic(pl, q) / pl);
                 } else {
                     li = l->radiance / (l->pdf * float(lights));
                 }
@@ -106,7 +106,7 @@ struct PathRecorder {
                 if (sky.is_black()) return;
                 const float pl = emitters.environment_pdf(dw) * float(lights);
                 out.push_back({ReplayRecord::Kind::Light, std::uint8_t(k), pixel, h, wo,
-                               wi, sky * (q / (sqr(pl) + sqr(q))) / float(spp)});
+                               wi, sky * (power_heuristic(q, pl) / q) / float(spp)});
                 return;
             }
             if (hit->shape != 0) return;  // area lights are reached by light samples

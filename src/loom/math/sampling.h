@@ -125,4 +125,11 @@ int sample_discrete(std::span<const T> weights, T u,
     return chosen;
 }
 
+/// Veach's power heuristic (beta = 2): the MIS weight of a sample drawn with density \p a
+/// when the other strategy would have drawn it with density \p b; 0 if both are 0.
+inline float power_heuristic(float a, float b) {
+    const float a2 = a * a, b2 = b * b;
+    return a2 + b2 > 0 ? a2 / (a2 + b2) : 0;
+}
+
 }  // namespace loom

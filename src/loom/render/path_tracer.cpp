@@ -6,20 +6,12 @@
 #include <loom/core/parallel.h>
 #include <loom/core/progress.h>
 #include <loom/core/timer.h>
+#include <loom/math/sampling.h>
 #include <loom/render/camera.h>
 #include <loom/render/hit_point.h>
 #include <loom/render/path_tracer.h>
 
 namespace loom::render {
-
-namespace {
-
-float power_heuristic(float a, float b) {
-    const float a2 = a * a, b2 = b * b;
-    return a2 + b2 > 0 ? a2 / (a2 + b2) : 0;
-}
-
-}  // namespace
 
 PathTracer::PathTracer(const Scene& scene)
     : m_scene(scene), m_accel(scene), m_emitters(scene) {
