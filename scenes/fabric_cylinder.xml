@@ -7,6 +7,8 @@
      patch_u / patch_v: the UV extent of one patch, its lattice (a along the weft, b
      along the warp, in mm) over the circumference 2 pi 30 mm and the height 80 mm: the
      defaults fit `loom weave`'s 2 mm plain repeat;
+     yarns: the file defining the fiber bsdfs `warp` and `weft` (fabric_yarns.xml: the
+     thread BCSDF; any file with those two ids, e.g. plies of Chiang `hair`);
      thread: the loom.thread/1 file of both yarns; warp_sigma / weft_sigma: the yarns'
      absorption (per thread radius, replacing the file's); alpha_scale and
      height_scale: the longitudinal roughness and the yarn amplitude (supplement Fig. 12). -->
@@ -14,6 +16,7 @@
     <default name="spp" value="64"/>
     <default name="res" value="384"/>
     <default name="patch" value="plain_patch.json"/>
+    <default name="yarns" value="fabric_yarns.xml"/>
     <default name="thread" value="thread_sim3d.json"/>
     <default name="patch_u" value="0.0106103"/>
     <default name="patch_v" value="0.025"/>
@@ -51,16 +54,7 @@
             <rgb name="radiance" value="200"/>
         </emitter>
     </shape>
-    <bsdf type="thread" id="warp">
-        <string name="filename" value="$thread"/>
-        <rgb name="sigma_a" value="$warp_sigma"/>
-        <float name="alpha_scale" value="$alpha_scale"/>
-    </bsdf>
-    <bsdf type="thread" id="weft">
-        <string name="filename" value="$thread"/>
-        <rgb name="sigma_a" value="$weft_sigma"/>
-        <float name="alpha_scale" value="$alpha_scale"/>
-    </bsdf>
+    <include filename="$yarns"/>
     <!-- Radius 30 mm, 80 mm tall: u = angle / 2 pi, v along the axis (docs/scenes.md). -->
     <shape type="cylinder">
         <point name="p0" value="0, 0, -40"/>

@@ -52,8 +52,8 @@ loom_test_suite(yarn_tests LABEL fast
     LIBS loom_yarn)
 
 loom_test_suite(render_tests LABEL fast
-    SOURCES render/fabric_test.cpp render/hit_point_test.cpp render/light_test.cpp
-            render/render_test.cpp
+    SOURCES render/fabric_test.cpp render/hit_point_test.cpp
+            render/image_compare_test.cpp render/light_test.cpp render/render_test.cpp
     LIBS loom_render)
 
 loom_test_suite(inverse_tests LABEL fast
@@ -66,6 +66,7 @@ loom_test_suite(io_tests LABEL fast
             io/scene_build_test.cpp io/scene_xml_test.cpp io/sim2d_json_test.cpp
             io/sim2d_read_test.cpp io/wif_file_test.cpp
     LIBS loom_io OpenEXR::OpenEXR)
+target_compile_definitions(io_tests PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 loom_test_suite(app_tests LABEL fast
     SOURCES apps/cli_invert_test.cpp apps/cli_render_test.cpp apps/cli_test.cpp

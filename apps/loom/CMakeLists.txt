@@ -1,5 +1,6 @@
 add_executable(loom
     arguments.cpp  arguments.h
+    cloth_outputs.cpp  cloth_outputs.h
                    commands.h
     fit_command.cpp
     furnace_command.cpp

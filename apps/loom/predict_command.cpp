@@ -1,10 +1,9 @@
 // loom predict: photographs of a thread -> its thread BCSDF (inversion) -> the predicted
 // look of a fabric woven from it, wrapped around a cylinder.
 
-#include <Eigen/Geometry>
-#include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -22,10 +21,9 @@
 #include <loom/io/patch_files.h>
 #include <loom/io/scene_build.h>
 #include <loom/io/scene_xml.h>
-#include <loom/render/camera.h>
-#include <loom/render/path_tracer.h>
 #include <loom/yarn/relax.h>
 
+#include "cloth_outputs.h"
 #include "commands.h"
 #include "inversion_outputs.h"
 
@@ -36,7 +34,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct PredictArgs {
-    std::string capture, out = "out/predict", pattern = "plain", synthesize;
+    std::string capture, out = "out/predict", pattern = "plain", synthesize,
+                         reference_yarns;
     int spp = 64, res = 256, photo_size = 128;
     bool chiang = false;
 };
@@ -45,11 +44,44 @@ fs::path scenes_dir() {
     return fs::path(LOOM_SOURCE_DIR) / "scenes";
 }
 
+/// \brief The yarns of scenes/fabric_cylinder.xml for `-D yarns=` (a `warp` and a `weft`
+/// bsdf): the plies of a synthetic capture as they really scatter, so that `loom
+/// predict` can weave the true thread too. \p fiber: Chiang's model; none: the thread
+/// BCSDF of truth.json beside the file.
+std::string truth_yarns_xml(const std::optional<fiber::ChiangParams<Float, 3>>& fiber) {
+    std::string bsdfs;
+    for (const char* id : {"warp", "weft"})
+        bsdfs += fiber ? fmt::format(R"(    <bsdf type="hair" id="{}">
+        <rgb name="sigma_a" value="{}, {}, {}"/>
+        <float name="longitudinal_roughness" value="{}"/>
+        <float name="azimuthal_roughness" value="{}"/>
+        <float name="scale_tilt" value="{}"/>
+        <float name="int_ior" value="{}"/>
+    </bsdf>
+)",
+                                     id, fiber->sigma_a[0], fiber->sigma_a[1],
+                                     fiber->sigma_a[2], fiber->beta_m, fiber->beta_n,
+                                     fiber->alpha, fiber->eta)
+                       : fmt::format(R"(    <bsdf type="thread" id="{}">
+        <string name="filename" value="truth.json"/>
+    </bsdf>
+)",
+                                     id);
+    return fmt::format(
+        R"(<!-- The yarns this capture's photos show: loom predict weaves them too, beside
+     the predicted cloth (scenes/fabric_cylinder.xml -D yarns=truth_yarns.xml). -->
+<scene version="3.0.0">
+{}</scene>
+)",
+        bsdfs);
+}
+
 /// \brief A synthetic capture of a 2-ply thread (inverse/synthetic.h): six training
 /// views in capture.json and two held-out views in heldout.json, rendered with the path
 /// tracer (all bounces). Its plies scatter by the thread BCSDF of
 /// scenes/thread_sim3d.json, dyed (truth.json), or with \p chiang by Chiang's fiber model
-/// (the check that a thread BCSDF inverted from photos of Chiang fibers reproduces them).
+/// (the check that a thread BCSDF inverted from photos of Chiang fibers reproduces them);
+/// truth_yarns.xml gives those plies to the cloth.
 void synthesize(const fs::path& dir, int size, bool chiang) {
     fiber::ThreadParams<double, 3> truth =
         io::read_thread_file(scenes_dir() / "thread_sim3d.json");
@@ -72,7 +104,13 @@ void synthesize(const fs::path& dir, int size, bool chiang) {
             dir / "truth.json",
             io::thread_to_json(truth, {{"note", "the thread the photos show"}}).dump(2)
                 + "\n");
+    write_file_atomic(
+        dir / "truth_yarns.xml",
+        truth_yarns_xml(chiang ? std::optional(fiber_params) : std::nullopt));
 }
+
+/// scenes/fabric_cylinder.xml: a patch on a cylinder of radius 30 and height 80.
+constexpr double k_cylinder_radius = 30, k_cylinder_height = 80;
 
 /// Writes photo | render | difference sheets into \p dir; each photo's relative RMS
 /// error by name.
@@ -97,6 +135,20 @@ void run(const PredictArgs& a) {
     const fs::path capture_path = a.capture.empty()
                                       ? scenes_dir() / "capture" / "capture.json"
                                       : fs::path(a.capture);
+    // The yarns the photos really show, to weave beside the predicted ones: the option's,
+    // or truth_yarns.xml beside a synthetic capture. Checked here, not after inverting.
+    fs::path reference_yarns = a.reference_yarns;
+    if (reference_yarns.empty()
+        && fs::exists(capture_path.parent_path() / "truth_yarns.xml"))
+        reference_yarns = capture_path.parent_path() / "truth_yarns.xml";
+    if (!reference_yarns.empty()) {
+        require(fs::is_regular_file(reference_yarns),
+                fmt::format("--reference-yarns: no file '{}'", reference_yarns.string()),
+                "command line");
+        reference_yarns = fs::absolute(reference_yarns);
+        io::load_scene(scenes_dir() / "fabric_cylinder.xml",
+                       {{"yarns", reference_yarns.string()}, {"res", "16"}});
+    }
     const fs::path out(a.out);
     fs::create_directories(out);
     Timer total;
@@ -170,30 +222,34 @@ void run(const PredictArgs& a) {
         io::patch_to_json(patch, plies, relaxed, {{"pattern", a.pattern}}).dump() + "\n");
     report["weave"] = {{"patch", patch_file.string()}, {"seconds", timer.seconds()}};
 
-    // 3. Render it on a cylinder (scenes/fabric_cylinder.xml: radius 30, height 80).
+    // 3. Render it on a cylinder, and beside it the cloth woven from the reference yarns.
     timer.restart();
-    const double circumference = 2 * Pi * 30, height = 80;
     const std::string sigma = fmt::format("{}, {}, {}", r.params.sigma_a[0],
                                           r.params.sigma_a[1], r.params.sigma_a[2]);
-    const io::SceneDefines defines = {
+    io::SceneDefines defines = {
         {"patch", fs::absolute(patch_file).string()},
         {"thread", fs::absolute(thread_file).string()},
-        {"patch_u", fmt::format("{}", patch.lattice_a.x() / circumference)},
-        {"patch_v", fmt::format("{}", patch.lattice_b.y() / height)},
+        {"patch_u",
+         fmt::format("{}", patch.lattice_a.x() / (2 * Pi * k_cylinder_radius))},
+        {"patch_v", fmt::format("{}", patch.lattice_b.y() / k_cylinder_height)},
         {"warp_sigma", sigma},
         {"weft_sigma", sigma},
         {"spp", std::to_string(a.spp)},
         {"res", std::to_string(a.res)}};
-    const render::Scene scene =
-        io::load_scene(scenes_dir() / "fabric_cylinder.xml", defines);
-    const render::RenderResult img =
-        render::render(scene, {.seed = 1, .stop = &interrupt.flag()});
-    io::write_image(out / "cloth.exr", img.image);
-    io::write_image(out / "cloth.png", img.image);
-    if (img.tiles_done < img.tiles) throw Interrupted{};
+    const fs::path cylinder = scenes_dir() / "fabric_cylinder.xml";
+    const render::Scene scene = io::load_scene(cylinder, defines);
+    const render::Image cloth = write_cloth(scene, out / "cloth.exr", interrupt.flag());
     report["render"] = {{"image", (out / "cloth.exr").string()},
                         {"spp", a.spp},
                         {"seconds", timer.seconds()}};
+    if (!reference_yarns.empty()) {
+        timer.restart();
+        defines["yarns"] = reference_yarns.string();
+        report["reference"] = compare_with_reference(
+            scene, cloth, io::load_scene(cylinder, defines), out, interrupt.flag());
+        report["reference"]["yarns"] = reference_yarns.string();
+        report["reference"]["seconds"] = timer.seconds();
+    }
     report["thread"] = io::thread_to_json(r.params, {});
     report["seconds"] = total.seconds();
     write_file_atomic(out / "report.json", report.dump(2) + "\n");
@@ -217,6 +273,11 @@ void add_predict_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--res", a->res, "Fabric render size in pixels")
         ->capture_default_str();
+    cmd->add_option(
+        "--reference-yarns", a->reference_yarns,
+        "Also render the cloth with these yarns (a Mitsuba XML defining bsdfs "
+        "'warp' and 'weft') and compare; default: truth_yarns.xml beside the "
+        "capture");
     cmd->add_option(
         "--synthesize", a->synthesize,
         "Instead: write a synthetic capture (6 training, 2 held-out photos) here");

@@ -65,4 +65,19 @@ TEST_F(InvertCli, BadCapturesGiveOneLine) {
                           "--out");
 }
 
+// The reference yarns of `loom predict` are checked before the (minutes long) inversion.
+TEST_F(InvertCli, PredictRefusesBadReferenceYarnsBeforeInverting) {
+    expect_one_line_error(
+        run_loom("predict --reference-yarns /no/such/yarns.xml -q --out "
+                 + (dir / "p").string()),
+        "--reference-yarns");
+    std::ofstream(dir / "warp_only.xml")
+        << R"(<scene version="3.0.0"><bsdf type="hair" id="warp"/></scene>)";
+    expect_one_line_error(
+        run_loom("predict --reference-yarns " + (dir / "warp_only.xml").string()
+                 + " -q --out " + (dir / "p").string()),
+        "weft");
+    EXPECT_FALSE(std::filesystem::exists(dir / "p" / "thread.json"));
+}
+
 }  // namespace

@@ -16,10 +16,10 @@ TEST(PredictCli, InvertsWeavesAndRendersTheDefaultCapture) {
     const auto dir = std::filesystem::temp_directory_path()
                      / ("loom_cli_predict_" + std::to_string(::getpid()));
     const auto r =
-        loom::test::run_loom("predict --out " + dir.string() + " --spp 4 --res 32 -q");
+        loom::test::run_loom("predict --out " + dir.string() + " --spp 16 --res 64 -q");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const loom::render::Image img = loom::io::read_image(dir / "cloth.exr");
-    EXPECT_EQ(img.width, 32);
+    EXPECT_EQ(img.width, 64);
     double mean = 0;
     for (const auto& p : img.pixels) mean += (p[0] + p[1] + p[2]) / 3;
     EXPECT_GT(mean / double(img.pixels.size()), 0.01);  // the cloth is lit
@@ -35,6 +35,16 @@ TEST(PredictCli, InvertsWeavesAndRendersTheDefaultCapture) {
     ASSERT_EQ(held_out.size(), 2u);
     for (const auto& [view, difference] : held_out.items())
         EXPECT_LT(difference.get<double>(), 0.02) << view;
+    // The cloth woven from the true thread (scenes/capture/truth_yarns.xml) looks like
+    // the predicted one: the same mean colour within 3 %, and block differences no
+    // larger than the two renders' noise makes them.
+    const nlohmann::json& reference = report["reference"];
+    EXPECT_GT(reference["blocks"].get<int>(), 100);
+    for (const auto& ratio : reference["mean_colour_ratio"])
+        EXPECT_NEAR(ratio.get<double>(), 1, 0.03);
+    EXPECT_LT(reference["block_relative_rms"].get<double>(),
+              1.2 * reference["block_relative_rms_from_noise"].get<double>());
+    EXPECT_EQ(loom::io::read_image(dir / "cloth_compare.png").width, 3 * 64);
     std::filesystem::remove_all(dir);
 }
 
@@ -53,5 +63,8 @@ TEST(PredictCli, SynthesizesAChiangCaptureAndPredictsFromIt) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(loom::io::read_image(dir / "out" / "sheets" / "front_sheet.png").width,
               3 * 32);
+    // The capture's truth_yarns.xml: the cloth of Chiang plies, rendered beside.
+    EXPECT_TRUE(std::filesystem::exists(dir / "capture" / "truth_yarns.xml"));
+    EXPECT_EQ(loom::io::read_image(dir / "out" / "cloth_reference.exr").width, 16);
     std::filesystem::remove_all(dir);
 }

@@ -734,6 +734,46 @@ TEST(SceneBuild, FabricOnARectangleAndACylinder) {
     EXPECT_FLOAT_EQ(hair->params().beta_m, 0.2f);
 }
 
+// scenes/fabric_cylinder.xml takes its yarns from the file `yarns` names: by default
+// scenes/fabric_yarns.xml's thread BCSDF with the absorption given; with a capture's
+// truth_yarns.xml, the plies its photos show.
+TEST(SceneBuild, TheCylinderSceneWeavesTheYarnsOfItsYarnsFile) {
+    const std::filesystem::path scenes =
+        std::filesystem::path(LOOM_SOURCE_DIR) / "scenes";
+    const std::filesystem::path cylinder = scenes / "fabric_cylinder.xml";
+    const render::Scene thread =
+        load_scene(cylinder, {{"res", "16"}, {"warp_sigma", "0.1, 0.2, 0.3"}});
+    ASSERT_EQ(thread.fabrics.size(), 1u);
+    const Thread* warp = fiber_model_at<Thread>(thread, thread.fabrics[0].warp_material);
+    ASSERT_NE(warp, nullptr);
+    EXPECT_FLOAT_EQ(warp->params().sigma_a[2], 0.3f);
+    EXPECT_NE(fiber_model_at<Thread>(thread, thread.fabrics[0].weft_material), nullptr);
+
+    TempDir dir("scene_build_yarns");
+    std::ofstream(dir.path() / "hair.xml") << scene(
+        "<bsdf type=\"hair\" id=\"warp\"><rgb name=\"sigma_a\" value=\"0.2, 0.5, "
+        "1\"/></bsdf>\n"
+        "<bsdf type=\"hair\" id=\"weft\"/>");
+    const render::Scene hair = load_scene(
+        cylinder, {{"res", "16"}, {"yarns", (dir.path() / "hair.xml").string()}});
+    const Chiang* fiber = fiber_model_at<Chiang>(hair, hair.fabrics[0].warp_material);
+    ASSERT_NE(fiber, nullptr);
+    EXPECT_FLOAT_EQ(fiber->params().sigma_a[1], 0.5f);
+    EXPECT_NE(fiber_model_at<Chiang>(hair, hair.fabrics[0].weft_material), nullptr);
+
+    // A yarns file without a weft: the scene's reference to it names the line.
+    std::ofstream(dir.path() / "warp_only.xml")
+        << scene("<bsdf type=\"hair\" id=\"warp\"/>");
+    try {
+        load_scene(cylinder, {{"yarns", (dir.path() / "warp_only.xml").string()}});
+        ADD_FAILURE() << "a yarns file without 'weft' was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("weft"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("fabric_cylinder.xml:"), std::string::npos)
+            << e.what();
+    }
+}
+
 TEST(SceneBuild, FabricByReferenceIsSharedBetweenShapes) {
     TempDir dir("scene_build_fabric_ref");
     write_full_scene_files(dir);

@@ -8,6 +8,7 @@ add_library(loom_render STATIC
     hair_ball.cpp     hair_ball.h
     hit_point.cpp     hit_point.h
                       image.h
+    image_compare.cpp image_compare.h
     light.cpp         light.h
     material.cpp      material.h
     path_tracer.cpp   path_tracer.h

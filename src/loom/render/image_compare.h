@@ -1,0 +1,34 @@
+#pragma once
+
+#include <vector>
+
+#include <loom/math/spectrum.h>
+#include <loom/render/image.h>
+#include <loom/render/scene.h>
+
+namespace loom::render {
+
+/// \brief Which pixels of the scene's camera view show a two-scale fabric: the ray
+/// through each pixel's centre meets a shape with a fabric first. Row-major, as Image.
+std::vector<bool> fabric_pixels(const Scene& scene);
+
+/// How an image differs from a reference over square blocks of pixels (compare_blocks).
+struct BlockComparison {
+    RGB mean_ratio{0};  ///< per channel, sum of image / sum of reference
+    double relative_rms =
+        0;  ///< sqrt(sum |mean_image - mean_reference|^2 / sum |mean_reference|^2)
+    int blocks = 0;  ///< blocks compared (0: none lies in the mask)
+};
+
+/// \brief Compares \p image with \p reference at the scale of \p block x \p block
+/// pixels: the blocks of the grid from the top-left corner that lie wholly in \p mask,
+/// each by its mean colour. Averaging first is what a viewer farther away sees, and it
+/// cuts the pixel noise of two Monte Carlo renders by the block's side. With no block
+/// in the mask, blocks is 0 and the ratios and error are 0.
+///
+/// Throws Error for images of different sizes, a mask of another size, or a block
+/// side < 1.
+BlockComparison compare_blocks(const Image& image, const Image& reference,
+                               const std::vector<bool>& mask, int block);
+
+}  // namespace loom::render
