@@ -8,7 +8,13 @@ add_library(loom_io STATIC
     json_read.cpp     json_read.h
     mesh_file.cpp     mesh_file.h
     patch_files.cpp   patch_files.h
+    scene_bsdfs.cpp   scene_bsdfs.h
     scene_build.cpp   scene_build.h
+    scene_fabric.cpp  scene_fabric.h
+    scene_lights.cpp  scene_lights.h
+    scene_properties.cpp scene_properties.h
+    scene_sensor.cpp  scene_sensor.h
+    scene_shapes.cpp  scene_shapes.h
     scene_xml.cpp     scene_xml.h
     sim2d_json.cpp    sim2d_json.h
     text_scan.cpp     text_scan.h
