@@ -206,6 +206,13 @@ void run(const PredictArgs& a) {
         }
         report["held_out"] = h;
     }
+    report["thread"] = io::thread_to_json(r.params, {});
+    // The report so far after every step, so that an interrupted run keeps it.
+    const auto save_report = [&] {
+        report["seconds"] = total.seconds();
+        write_file_atomic(out / "report.json", report.dump(2) + "\n");
+    };
+    save_report();
 
     // 2. Weave the fabric.
     timer.restart();
@@ -221,6 +228,7 @@ void run(const PredictArgs& a) {
         patch_file,
         io::patch_to_json(patch, plies, relaxed, {{"pattern", a.pattern}}).dump() + "\n");
     report["weave"] = {{"patch", patch_file.string()}, {"seconds", timer.seconds()}};
+    save_report();
 
     // 3. Render it on a cylinder, and beside it the cloth woven from the reference yarns.
     timer.restart();
@@ -242,6 +250,7 @@ void run(const PredictArgs& a) {
     report["render"] = {{"image", (out / "cloth.exr").string()},
                         {"spp", a.spp},
                         {"seconds", timer.seconds()}};
+    save_report();
     if (!reference_yarns.empty()) {
         timer.restart();
         defines["yarns"] = reference_yarns.string();
@@ -249,10 +258,8 @@ void run(const PredictArgs& a) {
             scene, cloth, io::load_scene(cylinder, defines), out, interrupt.flag());
         report["reference"]["yarns"] = reference_yarns.string();
         report["reference"]["seconds"] = timer.seconds();
+        save_report();
     }
-    report["thread"] = io::thread_to_json(r.params, {});
-    report["seconds"] = total.seconds();
-    write_file_atomic(out / "report.json", report.dump(2) + "\n");
     spdlog::info("predicted {} in {:.1f} s: {}", a.pattern, total.seconds(),
                  (out / "cloth.png").string());
 }

@@ -16,7 +16,7 @@ TEST(PredictCli, InvertsWeavesAndRendersTheDefaultCapture) {
     const auto dir = std::filesystem::temp_directory_path()
                      / ("loom_cli_predict_" + std::to_string(::getpid()));
     const auto r =
-        loom::test::run_loom("predict --out " + dir.string() + " --spp 16 --res 64 -q");
+        loom::test::run_loom("predict --out " + dir.string() + " --spp 64 --res 64 -q");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const loom::render::Image img = loom::io::read_image(dir / "cloth.exr");
     EXPECT_EQ(img.width, 64);
