@@ -17,7 +17,6 @@
 #include <loom/inverse/synthetic.h>
 #include <loom/io/capture_file.h>
 #include <loom/io/fit_json.h>
-#include <loom/io/image_file.h>
 #include <loom/io/patch_files.h>
 #include <loom/io/scene_build.h>
 #include <loom/io/scene_xml.h>
