@@ -30,21 +30,6 @@ void write_exr_and_png(const render::Image& image, const fs::path& exr) {
     io::write_image(fs::path(exr).replace_extension(".png"), image);
 }
 
-void write_comparison_sheet(const render::Image& predicted,
-                            const render::Image& reference, const fs::path& png) {
-    const int w = predicted.width, h = predicted.height;
-    render::Image sheet(3 * w, h);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            sheet(x, y) = predicted(x, y);
-            sheet(w + x, y) = reference(x, y);
-            for (int c = 0; c < 3; ++c)
-                sheet(2 * w + x, y)[c] =
-                    4 * std::abs(predicted(x, y)[c] - reference(x, y)[c]);
-        }
-    io::write_image(png, sheet);
-}
-
 }  // namespace
 
 render::Image write_cloth(const render::Scene& scene, const fs::path& exr,
@@ -75,7 +60,8 @@ nlohmann::ordered_json compare_with_reference(const render::Scene& scene,
     for (std::size_t i = 0; i < reference.pixels.size(); ++i)
         reference.pixels[i] = (reference.pixels[i] + other.pixels[i]) * 0.5f;
     write_exr_and_png(reference, dir / "cloth_reference.exr");
-    write_comparison_sheet(cloth, reference, dir / "cloth_compare.png");
+    io::write_image(dir / "cloth_compare.png",
+                    render::difference_sheet(cloth, reference));
 
     const render::BlockComparison d =
         render::compare_blocks(cloth, reference, mask, block);

@@ -7,6 +7,7 @@
 #include <loom/core/atomic_file.h>
 #include <loom/inverse/replay.h>
 #include <loom/io/image_file.h>
+#include <loom/render/image_compare.h>
 
 #include "plotting.h"
 
@@ -22,29 +23,16 @@ std::vector<double> write_inversion_sheets(const inverse::Capture& capture,
         const inverse::Photo& photo = capture.photos[k];
         const inverse::ReplayImage r =
             inverse::record_photo(capture, photo, params, {.spp = 64, .seed = 5000 + k});
-        const std::vector<Spectrum<float, 3>> img = inverse::replay(r, model);
-        const int w = r.width, h = r.height;
-        render::Image sheet(3 * w, h);
-        double diff = 0, norm = 0;
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                const auto& p = photo.image(x, y);
-                const auto& q = img[std::size_t(y) * std::size_t(w) + std::size_t(x)];
-                const bool counts = !photo.mask || (*photo.mask)(x, y)[0] > 0.5f;
-                Spectrum<float, 3> d;
-                for (int c = 0; c < 3; ++c) {
-                    d[c] = 4 * std::abs(q[c] - p[c]);
-                    if (counts) {
-                        diff += double(q[c] - p[c]) * double(q[c] - p[c]);
-                        norm += double(p[c]) * double(p[c]);
-                    }
-                }
-                sheet(x, y) = p;
-                sheet(w + x, y) = q;
-                sheet(2 * w + x, y) = d;
-            }
-        io::write_image(dir / (photo.name + "_sheet.png"), sheet);
-        errors.push_back(norm > 0 ? std::sqrt(diff / norm) : 0.0);
+        render::Image rendered(r.width, r.height);
+        rendered.pixels = inverse::replay(r, model);
+        std::vector<bool> counts(rendered.pixels.size(), true);
+        if (photo.mask)
+            for (std::size_t i = 0; i < counts.size(); ++i)
+                counts[i] = photo.mask->pixels[i][0] > 0.5f;
+        io::write_image(dir / (photo.name + "_sheet.png"),
+                        render::difference_sheet(photo.image, rendered));
+        errors.push_back(
+            render::compare_blocks(rendered, photo.image, counts, 1).relative_rms);
     }
     return errors;
 }

@@ -60,6 +60,33 @@ TEST(CompareBlocks, OnlyBlocksWhollyInTheMaskCount) {
     EXPECT_EQ(empty.relative_rms, 0);
 }
 
+TEST(CompareBlocks, ABlackReferenceGivesZeroNotNaN) {
+    const Image reference(4, 4);  // black
+    Image image = ramp(4, 4);
+    const std::vector<bool> all(reference.pixels.size(), true);
+    const BlockComparison r = compare_blocks(image, reference, all, 2);
+    EXPECT_EQ(r.blocks, 4);
+    EXPECT_EQ(r.relative_rms, 0);
+    EXPECT_EQ(r.mean_ratio, RGB(0));
+}
+
+TEST(DifferenceSheet, ShowsBothImagesAndFourTimesTheirDifference) {
+    const Image left = ramp(5, 3);
+    Image right = left;
+    right(2, 1) += RGB(0.25f);
+    const Image sheet = difference_sheet(left, right);
+    ASSERT_EQ(sheet.width, 15);
+    ASSERT_EQ(sheet.height, 3);
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 5; ++x) {
+            EXPECT_EQ(sheet(x, y), left(x, y));
+            EXPECT_EQ(sheet(5 + x, y), right(x, y));
+            for (int c = 0; c < 3; ++c)
+                EXPECT_FLOAT_EQ(sheet(10 + x, y)[c], x == 2 && y == 1 ? 1.0f : 0.0f);
+        }
+    EXPECT_THROW(difference_sheet(left, ramp(5, 4)), Error);
+}
+
 TEST(CompareBlocks, RefusesMismatchedSizes) {
     const Image a = ramp(8, 8), b = ramp(8, 7);
     const std::vector<bool> mask(a.pixels.size(), true);

@@ -59,11 +59,27 @@ BlockComparison compare_blocks(const Image& image, const Image& reference,
             sum_image += a;
             sum_reference += b;
         }
-    if (out.blocks == 0) return out;
     for (int c = 0; c < 3; ++c)
-        out.mean_ratio[c] = float(sum_image[c] / sum_reference[c]);
-    out.relative_rms = std::sqrt(squared_error / squared_reference);
+        if (sum_reference[c] > 0)
+            out.mean_ratio[c] = float(sum_image[c] / sum_reference[c]);
+    if (squared_reference > 0)
+        out.relative_rms = std::sqrt(squared_error / squared_reference);
     return out;
+}
+
+Image difference_sheet(const Image& left, const Image& right) {
+    require(left.width == right.width && left.height == right.height,
+            "the images of a difference sheet differ in size", "difference_sheet");
+    const int w = left.width;
+    Image sheet(3 * w, left.height);
+    for (int y = 0; y < left.height; ++y)
+        for (int x = 0; x < w; ++x) {
+            sheet(x, y) = left(x, y);
+            sheet(w + x, y) = right(x, y);
+            for (int c = 0; c < 3; ++c)
+                sheet(2 * w + x, y)[c] = 4 * std::abs(left(x, y)[c] - right(x, y)[c]);
+        }
+    return sheet;
 }
 
 }  // namespace loom::render

@@ -15,8 +15,8 @@ std::vector<bool> fabric_pixels(const Scene& scene);
 /// How an image differs from a reference over square blocks of pixels (compare_blocks).
 struct BlockComparison {
     RGB mean_ratio{0};  ///< per channel, sum of image / sum of reference
-    double relative_rms =
-        0;  ///< sqrt(sum |mean_image - mean_reference|^2 / sum |mean_reference|^2)
+    /// sqrt(sum |mean_image - mean_reference|^2 / sum |mean_reference|^2) over the blocks
+    double relative_rms = 0;
     int blocks = 0;  ///< blocks compared (0: none lies in the mask)
 };
 
@@ -24,11 +24,18 @@ struct BlockComparison {
 /// pixels: the blocks of the grid from the top-left corner that lie wholly in \p mask,
 /// each by its mean colour. Averaging first is what a viewer farther away sees, and it
 /// cuts the pixel noise of two Monte Carlo renders by the block's side. With no block
-/// in the mask, blocks is 0 and the ratios and error are 0.
+/// in the mask, blocks is 0 and the ratios and error are 0; a reference channel (or
+/// the whole reference) that is black there gives a ratio (or an error) of 0. With
+/// \p block 1 the error is the masked relative RMS error of the pixels.
 ///
 /// Throws Error for images of different sizes, a mask of another size, or a block
 /// side < 1.
 BlockComparison compare_blocks(const Image& image, const Image& reference,
                                const std::vector<bool>& mask, int block);
+
+/// \brief \p left | \p right | |left - right| x 4, side by side (one image three times
+/// as wide): how photo and render, or prediction and reference, are shown together.
+/// Throws Error for images of different sizes.
+Image difference_sheet(const Image& left, const Image& right);
 
 }  // namespace loom::render
