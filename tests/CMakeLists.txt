@@ -13,7 +13,8 @@ function(loom_test_suite name)
 endfunction()
 
 loom_test_suite(core_tests LABEL fast
-    SOURCES core/atomic_file_test.cpp core/error_test.cpp core/parallel_test.cpp
+    SOURCES core/atomic_file_test.cpp core/error_test.cpp core/error_line_test.cpp
+            core/parallel_test.cpp
             core/progress_test.cpp core/rng_test.cpp
     LIBS loom_core)
 
@@ -69,7 +70,8 @@ loom_test_suite(io_tests LABEL fast
 target_compile_definitions(io_tests PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 loom_test_suite(app_tests LABEL fast
-    SOURCES apps/cli_invert_test.cpp apps/cli_render_test.cpp apps/cli_test.cpp
+    SOURCES apps/cli_error_line_test.cpp apps/cli_invert_test.cpp apps/cli_render_test.cpp
+            apps/cli_test.cpp
     LIBS loom_io loom_core nlohmann_json::nlohmann_json)
 loom_test_suite(app_slow_tests LABEL slow
     SOURCES apps/cli_predict_slow_test.cpp

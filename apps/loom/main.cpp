@@ -1,9 +1,10 @@
 // loom: the command line of the Loom fabric appearance pipeline.
 
-#include <cstdio>
+#include <cstdlib>
 #include <exception>
 
 #include <loom/core/error.h>
+#include <loom/core/error_line.h>
 #include <loom/core/interrupt.h>
 #include <loom/core/log.h>
 #include <loom/core/parallel.h>
@@ -37,21 +38,26 @@ int main(int argc, char** argv) {
     loom::app::add_sim3d_command(app);
     loom::app::add_weave_command(app);
 
+    // An exception that escapes where none may (a destructor, a noexcept function)
+    // still ends in the one error line, not in the runtime's abort message.
+    std::set_terminate([] {
+        loom::print_error(loom::describe(std::current_exception()));
+        std::_Exit(2);
+    });
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "loom: error: %s (command line)\n", e.what());
+        loom::print_error(loom::Error(e.what(), "command line").text());
         return 2;
     } catch (const loom::Interrupted&) {
         return 130;
-    } catch (const loom::Error& e) {
-        std::fprintf(stderr, "loom: error: %s\n", e.what());
+    } catch (...) {
+        // loom::Error for bad input; any other exception is described as what it is
+        // (a file system failure, exhausted memory, or a bug in Loom), in the same line.
+        loom::print_error(loom::describe(std::current_exception()));
         return 2;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "loom: internal error: %s\n", e.what());
-        return 1;
     }
     return 0;
 }

@@ -1,6 +1,7 @@
 add_library(loom_core STATIC
     atomic_file.cpp  atomic_file.h
     error.cpp        error.h
+    error_line.cpp   error_line.h
     interrupt.cpp    interrupt.h
     log.cpp          log.h
     parallel.cpp     parallel.h

@@ -16,6 +16,10 @@ Error::Error(std::string what, std::string where)
       m_message(std::move(what)),
       m_where(std::move(where)) {}
 
+std::string Error::text() const {
+    return join(m_message, m_where);
+}
+
 namespace detail {
 void dcheck_failed(const char* expr, const char* file, int line) {
     std::fprintf(stderr, "loom: internal check failed: %s (%s:%d)\n", expr, file, line);

@@ -19,7 +19,10 @@ class Error : public std::runtime_error {
 public:
     explicit Error(std::string what, std::string where = {});
 
-    /// The "what" part alone (std::exception::what() holds both parts).
+    /// Both parts joined, "what (where)", whole: what() holds the same text as a C
+    /// string, which ends early if the input put a NUL into it.
+    std::string text() const;
+    /// The "what" part alone.
     const std::string& message() const noexcept { return m_message; }
     const std::string& where() const noexcept { return m_where; }
 
