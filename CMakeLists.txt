@@ -15,6 +15,7 @@ option(LOOM_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(LOOM_FLOAT_AS_DOUBLE "Make loom::Float a double instead of a float" OFF)
 option(LOOM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(LOOM_BUILD_BENCH "Build the Google Benchmark kernels" ON)
+option(LOOM_BUILD_FUZZ "Build the libFuzzer targets of fuzz/ (clang; docs/fuzzing.md)" OFF)
 
 # Flag targets, linked privately by every Loom target (pbrt-v4's pbrt_warnings/pbrt_opt idea).
 add_library(loom_warnings INTERFACE)
@@ -40,6 +41,17 @@ find_package(OpenEXR 3 REQUIRED)
 find_package(pugixml REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
+# The fuzz build (scripts/fuzz.sh, build-fuzz/): every Loom target instrumented for
+# libFuzzer's coverage and checked by ASan and UBSan; fuzz/ links the targets' main.
+if(LOOM_BUILD_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        message(FATAL_ERROR "LOOM_BUILD_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
+    endif()
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+        -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
 # One target per module; dependencies point one way (DESIGN.md).
 add_subdirectory(src/loom/core)
 add_subdirectory(src/loom/math)
@@ -59,4 +71,7 @@ endif()
 if(LOOM_BUILD_BENCH)
     find_package(benchmark REQUIRED)
     add_subdirectory(bench)
+endif()
+if(LOOM_BUILD_FUZZ)
+    add_subdirectory(fuzz)
 endif()

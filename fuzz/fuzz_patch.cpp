@@ -1,0 +1,12 @@
+// libFuzzer target: the loom.patch/1 reader that the `patch` shape and the `fabric` bsdf
+// share (io::plugins::read_patch_file).
+
+#include <loom/io/scene_shapes.h>
+
+#include "fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const auto path = loom::fuzz::write_input(data, size, "input.patch.json");
+    return loom::fuzz::expect_errors(
+        [&] { (void)loom::io::plugins::read_patch_file(path); });
+}
