@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
@@ -64,6 +65,58 @@ TEST(AtomicFile, FailedWriteKeepsTheOldFile) {
     fs::create_directory(tmp);
     EXPECT_THROW(write_file_atomic(file, "new"), Error);
     EXPECT_EQ(read(file), "old");
+}
+
+TEST(AtomicFile, RefusesWhatIsNotARegularFileLeavingItInPlace) {
+    TempDir dir;
+    // A pipe stands for a device node such as /dev/full: it must stay what it is.
+    const fs::path fifo = dir.path / "pipe";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+    for (const fs::path& target : {fifo, dir.path}) {
+        try {
+            write_file_atomic(target, "x");
+            FAIL() << "no error for " << target;
+        } catch (const Error& e) {
+            EXPECT_EQ(e.where(), target.string());
+            EXPECT_NE(
+                e.message().find(target == fifo ? "not a regular file" : "directory"),
+                std::string::npos)
+                << e.message();
+        }
+    }
+    EXPECT_TRUE(fs::is_fifo(fifo));
+    int entries = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path)) ++entries;
+    EXPECT_EQ(entries, 1);  // no temporary left behind
+}
+
+TEST(AtomicFile, CheckOutputFileAcceptsNewNamesAndFilesAndLeavesNothing) {
+    TempDir dir;
+    check_output_file(dir.path / "new.png");
+    write_file_atomic(dir.path / "old.png", "old");
+    check_output_file(dir.path / "old.png");
+    EXPECT_EQ(read(dir.path / "old.png"), "old");
+    int entries = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path)) ++entries;
+    EXPECT_EQ(entries, 1);
+}
+
+TEST(AtomicFile, CheckOutputFileNamesWhatAndWhy) {
+    TempDir dir;
+    const fs::path missing = dir.path / "no" / "plot.png";
+    try {
+        check_output_file(missing, "the plot");
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.message(), "cannot write the plot: No such file or directory");
+        EXPECT_EQ(e.where(), missing.string());
+    }
+    try {
+        check_output_file(dir.path, "the plot");
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.message(), "cannot write the plot: it is a directory");
+    }
 }
 
 }  // namespace loom
