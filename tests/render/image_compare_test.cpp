@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <loom/core/error.h>
+#include <loom/render/bitmap_text.h>
 #include <loom/render/camera.h>
 #include <loom/render/image_compare.h>
 
@@ -74,7 +75,8 @@ TEST(DifferenceSheet, ShowsBothImagesAndFourTimesTheirDifference) {
     const Image left = ramp(5, 3);
     Image right = left;
     right(2, 1) += RGB(0.25f);
-    const Image sheet = difference_sheet(left, right);
+    // Panels of 5 x 3 pixels are too small for a label: none is drawn.
+    const Image sheet = difference_sheet(left, right, "photo", "render");
     ASSERT_EQ(sheet.width, 15);
     ASSERT_EQ(sheet.height, 3);
     for (int y = 0; y < 3; ++y)
@@ -84,7 +86,94 @@ TEST(DifferenceSheet, ShowsBothImagesAndFourTimesTheirDifference) {
             for (int c = 0; c < 3; ++c)
                 EXPECT_FLOAT_EQ(sheet(10 + x, y)[c], x == 2 && y == 1 ? 1.0f : 0.0f);
         }
-    EXPECT_THROW(difference_sheet(left, ramp(5, 4)), Error);
+    EXPECT_THROW(difference_sheet(left, ramp(5, 4), "a", "b"), Error);
+}
+
+TEST(DifferenceSheet, LabelsEachPanelInItsCornerAndLeavesTheRestAlone) {
+    const Image left = ramp(100, 40);
+    Image right = left;
+    for (auto& p : right.pixels) p *= 0.5f;
+    const Image sheet = difference_sheet(left, right, "photo", "render");
+    const PixelRect boxes[3] = {label_rect(1, 1, "photo", 1),
+                                label_rect(101, 1, "render", 1),
+                                label_rect(201, 1, k_difference_label, 1)};
+    for (int panel = 0; panel < 3; ++panel) {
+        const PixelRect& box = boxes[panel];
+        EXPECT_LE(box.x1, (panel + 1) * 100);
+        int white = 0;
+        for (int y = box.y0; y < box.y1; ++y)
+            for (int x = box.x0; x < box.x1; ++x) white += sheet(x, y) == RGB(1);
+        EXPECT_GT(white, 10) << "panel " << panel;
+        EXPECT_EQ(sheet(box.x0, box.y0), RGB(0));  // the box's margin
+    }
+    // The first glyph of "photo" is 'p', whose top-left pixel is set two rows down.
+    EXPECT_EQ(sheet(1 + 1, 1 + 1 + 2), RGB(1));
+    for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 100; ++x) {
+            const auto outside = [&](int panel) {
+                return !boxes[panel].contains(panel * 100 + x, y);
+            };
+            if (outside(0)) {
+                EXPECT_EQ(sheet(x, y), left(x, y));
+            }
+            if (outside(1)) {
+                EXPECT_EQ(sheet(100 + x, y), right(x, y));
+            }
+            for (int c = 0; c < 3 && outside(2); ++c)
+                EXPECT_FLOAT_EQ(sheet(200 + x, y)[c], 4 * std::abs(left(x, y)[c] * 0.5f));
+        }
+}
+
+TEST(BitmapText, DrawsTheGlyphsScaledInsideTheirBoxAndNothingElse) {
+    Image image(40, 30);
+    for (auto& p : image.pixels) p = RGB(0.5f);
+    const PixelRect box = draw_label(image, 3, 4, "l1", 2);
+    // Two characters of 5 font pixels, 1 between them and 1 of margin around: 13 x 10.
+    EXPECT_EQ(box.x0, 3);
+    EXPECT_EQ(box.y0, 4);
+    EXPECT_EQ(box.x1, 3 + 13 * 2);
+    EXPECT_EQ(box.y1, 4 + 10 * 2);
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            if (!box.contains(x, y)) {
+                EXPECT_EQ(image(x, y), RGB(0.5f)) << x << ", " << y;
+                continue;
+            }
+            // Font pixel (fx, fy) of the text, each 2 x 2 image pixels.
+            const int fx = (x - 3) / 2 - 1, fy = (y - 4) / 2 - 1;
+            const int i = fx >= 0 ? fx / k_glyph_advance : -1;
+            const bool ink = (i == 0 && glyph_pixel('l', fx, fy))
+                             || (i == 1 && glyph_pixel('1', fx - k_glyph_advance, fy));
+            EXPECT_EQ(image(x, y), RGB(ink ? 1.0f : 0.0f)) << x << ", " << y;
+        }
+    // 'l' is a vertical bar in column 2 from row 1 to row 6: image pixels (9..10, 8..9).
+    EXPECT_TRUE(glyph_pixel('l', 2, 3));
+    EXPECT_EQ(image(3 + 2 * 3, 4 + 2 * 4), RGB(1));
+    EXPECT_EQ(image(3 + 2 * 3 + 1, 4 + 2 * 4 + 1), RGB(1));
+}
+
+TEST(BitmapText, UpperCaseIsLowerCaseAndUnknownCharactersAreQuestionMarks) {
+    for (int gy = 0; gy < k_glyph_height; ++gy)
+        for (int gx = 0; gx < k_glyph_width; ++gx) {
+            EXPECT_EQ(glyph_pixel('P', gx, gy), glyph_pixel('p', gx, gy));
+            EXPECT_EQ(glyph_pixel('~', gx, gy), glyph_pixel('?', gx, gy));
+        }
+    EXPECT_FALSE(glyph_pixel('a', 5, 0));  // outside the cell
+    int set = 0;
+    for (int gy = 0; gy < k_glyph_height; ++gy)
+        for (int gx = 0; gx < k_glyph_width; ++gx) set += glyph_pixel(' ', gx, gy);
+    EXPECT_EQ(set, 0);
+}
+
+TEST(BitmapText, PixelsOutsideTheImageAreSkipped) {
+    Image image(6, 12);
+    for (auto& p : image.pixels) p = RGB(0.5f);
+    const PixelRect box = draw_label(image, -4, 2, "x", 1);
+    EXPECT_EQ(box.x0, -4);
+    EXPECT_EQ(image(0, 2), RGB(0));          // the box's top margin
+    EXPECT_EQ(image(0, 2 + 1 + 3), RGB(1));  // font pixel (3, 3) of 'x' is set
+    EXPECT_EQ(image(0, 1), RGB(0.5f));       // above the box
+    EXPECT_NO_THROW(draw_label(image, 4, 4, "xyz", 3));  // mostly outside
 }
 
 TEST(CompareBlocks, RefusesMismatchedSizes) {

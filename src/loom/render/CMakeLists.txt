@@ -1,5 +1,6 @@
 add_library(loom_render STATIC
     accel.cpp         accel.h
+    bitmap_text.cpp   bitmap_text.h
     camera.cpp        camera.h
     curve_split.cpp   curve_split.h
     embree_geometry.cpp embree_geometry.h

@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <cmath>
 
 #include <loom/core/error.h>
 #include <loom/render/accel.h>
+#include <loom/render/bitmap_text.h>
 #include <loom/render/camera.h>
 #include <loom/render/image_compare.h>
 
@@ -67,18 +69,31 @@ BlockComparison compare_blocks(const Image& image, const Image& reference,
     return out;
 }
 
-Image difference_sheet(const Image& left, const Image& right) {
+Image difference_sheet(const Image& left, const Image& right, std::string_view left_label,
+                       std::string_view right_label) {
     require(left.width == right.width && left.height == right.height,
             "the images of a difference sheet differ in size", "difference_sheet");
-    const int w = left.width;
-    Image sheet(3 * w, left.height);
-    for (int y = 0; y < left.height; ++y)
+    const int w = left.width, h = left.height;
+    Image sheet(3 * w, h);
+    for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             sheet(x, y) = left(x, y);
             sheet(w + x, y) = right(x, y);
             for (int c = 0; c < 3; ++c)
                 sheet(2 * w + x, y)[c] = 4 * std::abs(left(x, y)[c] - right(x, y)[c]);
         }
+    // Each panel's label in its top-left corner, a font pixel per image pixel up to
+    // 128 px panels and larger in larger ones, if it fits in the panel at all.
+    const std::string_view labels[3] = {left_label, right_label, k_difference_label};
+    for (int panel = 0; panel < 3; ++panel) {
+        for (int scale = std::max(1, std::min(w, h) / 128); scale >= 1; --scale) {
+            const int x = panel * w + scale, y = scale;
+            const PixelRect box = label_rect(x, y, labels[panel], scale);
+            if (box.x1 > (panel + 1) * w || box.y1 > h) continue;
+            draw_label(sheet, x, y, labels[panel], scale);
+            break;
+        }
+    }
     return sheet;
 }
 

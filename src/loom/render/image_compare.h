@@ -1,5 +1,6 @@
 #pragma once
 
+#include <string_view>
 #include <vector>
 
 #include <loom/math/spectrum.h>
@@ -33,9 +34,16 @@ struct BlockComparison {
 BlockComparison compare_blocks(const Image& image, const Image& reference,
                                const std::vector<bool>& mask, int block);
 
+/// The label of a difference sheet's third panel.
+inline constexpr std::string_view k_difference_label = "|difference| x4";
+
 /// \brief \p left | \p right | |left - right| x 4, side by side (one image three times
 /// as wide): how photo and render, or prediction and reference, are shown together.
+/// Each panel is labelled in its top-left corner (\p left_label, \p right_label,
+/// k_difference_label) in the built-in bitmap font (bitmap_text.h), white on a black
+/// box, where the label fits in the panel; every other pixel is the images' own.
 /// Throws Error for images of different sizes.
-Image difference_sheet(const Image& left, const Image& right);
+Image difference_sheet(const Image& left, const Image& right, std::string_view left_label,
+                       std::string_view right_label);
 
 }  // namespace loom::render
