@@ -1,5 +1,9 @@
 #include "arguments.h"
 
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -7,6 +11,21 @@
 #include <loom/core/error.h>
 
 namespace loom::app {
+
+namespace {
+
+/// \p text as a decimal integer of type T (an optional leading '-', then digits only),
+/// or nothing when it is not one or does not fit T.
+template <typename T>
+std::optional<T> parse_decimal(const std::string& text) {
+    T value{};
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (text.empty() || ec != std::errc() || ptr != end) return std::nullopt;
+    return value;
+}
+
+}  // namespace
 
 std::vector<double> parse_list(const std::string& text, const std::string& flag) {
     std::vector<double> values;
@@ -21,6 +40,7 @@ std::vector<double> parse_list(const std::string& text, const std::string& flag)
         }
         require(used == item.size() && !item.empty(),
                 fmt::format("'{}' is not a number", item), flag);
+        require(std::isfinite(v), fmt::format("'{}' is not a finite number", item), flag);
         values.push_back(v);
     }
     require(!values.empty() && text.back() != ',',
@@ -37,6 +57,47 @@ RGB parse_rgb(const std::string& text, const std::string& flag) {
 
 double shortest(Float x) {
     return std::stod(fmt::format("{}", x));
+}
+
+CLI::Validator finite_number() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            std::size_t used = 0;
+            double v = 0;
+            try {
+                v = std::stod(text, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (text.empty() || used != text.size())
+                return fmt::format("'{}' is not a number", text);
+            if (!std::isfinite(v))
+                return fmt::format("'{}' is not a finite number", text);
+            return {};
+        },
+        "NUMBER", "finite number");
+}
+
+CLI::Validator integer_in(std::int64_t min, std::int64_t max) {
+    return CLI::Validator(
+        [min, max](std::string& text) -> std::string {
+            const std::optional<std::int64_t> v = parse_decimal<std::int64_t>(text);
+            if (!v || *v < min || *v > max)
+                return fmt::format("'{}' is not an integer in [{}, {}]", text, min, max);
+            return {};
+        },
+        fmt::format("INT in [{} - {}]", min, max), "integer in range");
+}
+
+CLI::Validator seed_value() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            if (!parse_decimal<std::uint64_t>(text))
+                return fmt::format("a seed is an integer in [0, {}], got '{}'",
+                                   std::numeric_limits<std::uint64_t>::max(), text);
+            return {};
+        },
+        "SEED", "seed");
 }
 
 }  // namespace loom::app

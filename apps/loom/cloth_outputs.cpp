@@ -61,7 +61,7 @@ nlohmann::ordered_json compare_with_reference(const render::Scene& scene,
         reference.pixels[i] = (reference.pixels[i] + other.pixels[i]) * 0.5f;
     write_exr_and_png(reference, dir / "cloth_reference.exr");
     io::write_image(dir / "cloth_compare.png",
-                    render::difference_sheet(cloth, reference));
+                    render::difference_sheet(cloth, reference, "predicted", "reference"));
 
     const render::BlockComparison d =
         render::compare_blocks(cloth, reference, mask, block);

@@ -83,6 +83,9 @@ std::string out_stem(const std::string& out) {
 }
 
 void run(FitArgs& a) {
+    for (const std::string& file : {a.out, a.thread_out})
+        if (!file.empty()) check_output_file(file);
+    if (!a.plot.empty()) check_plot_file(a.plot);
     io::Sim2dFile file = io::read_sim2d_file(a.target);
     if (!file.complete)
         spdlog::warn("{} is from an interrupted simulation; fitting what it holds",
@@ -157,7 +160,7 @@ void run(FitArgs& a) {
         run_plot_script(sim3d ? "sim3d.py" : "fit.py",
                         fmt::format("{} {} {}", sim3d ? "fit" : "curves",
                                     shell_quote(a.plot), shell_quote(json.path())),
-                        "--plot " + a.plot);
+                        a.plot);
     }
     if (!complete) throw Interrupted{};
 }
@@ -187,14 +190,18 @@ void add_fit_command(CLI::App& app) {
     cmd->add_option("--sigma-a", a->sigma_a, "Fit only these simulated sigma_a (list)");
     cmd->add_option("--theta-i", a->theta_i, "Fit only these theta_i, degrees (list)");
     cmd->add_option("--restarts", o.restarts, "Adam restarts per fit (the best is kept)")
+        ->check(integer_in(0, k_int_max))
         ->capture_default_str();
     cmd->add_option("--iterations", o.adam.max_iterations,
                     "Most Adam iterations per restart")
+        ->check(integer_in(0, k_int_max))
         ->capture_default_str();
     cmd->add_option("--heights", o.heights,
                     "Offsets h across the width in the model curve")
+        ->check(integer_in(0, k_int_max))
         ->capture_default_str();
     cmd->add_option("--seed", o.seed, "Seed of the restart perturbations")
+        ->check(seed_value())
         ->capture_default_str();
     cmd->callback([a] { run(*a); });
 }

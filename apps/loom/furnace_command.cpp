@@ -1,6 +1,7 @@
 // loom furnace: the white-furnace report of a fiber model.
 
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -109,7 +110,8 @@ void run_single(const FurnaceArgs& a) {
 }
 
 /// The energy test of a fitted thread (the supplement's Fig. 9 in numbers): its albedo
-/// against theta_o with both estimators. With sigma_a = 0 it must not exceed 1.
+/// against theta_o with both estimators. With sigma_a = 0 it must not exceed 1; it
+/// throws Error (after the report) when it does by more than 4 standard errors.
 void run_thread_sweep(const FurnaceArgs& a) {
     const fiber::ThreadParams<Float, 3> params =
         fiber::cast_params<Float>(io::read_thread_file(a.thread));
@@ -138,18 +140,47 @@ void run_thread_sweep(const FurnaceArgs& a) {
     }
     std::printf("\nLargest albedo - 4 standard errors: %.4f (%.1f s). Energy: %s.\n",
                 worst, timer.seconds(), worst <= 1 ? "conserved" : "GAINED");
+    std::fflush(stdout);
+    require(worst <= 1,
+            fmt::format("the thread gains energy: albedo {:.4f} more than 4 standard "
+                        "errors above 1",
+                        worst),
+            a.thread);
+}
+
+/// One cell of the beta_m x beta_n sweep: both estimators' albedo.
+struct SweepCell {
+    double beta_m, beta_n;
+    fiber::FurnaceResult sampled, uniform;
+};
+
+/// The sweep as loom.furnace-sweep/1 JSON in --out.
+void write_sweep_json(const FurnaceArgs& a, const fiber::ChiangParams<Float, 3>& first,
+                      const std::vector<SweepCell>& cells) {
+    nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+    for (const SweepCell& c : cells)
+        rows.push_back({{"beta_m", c.beta_m},
+                        {"beta_n", c.beta_n},
+                        {"sampled", to_json(c.sampled.albedo)},
+                        {"sampled_stderr", to_json(c.sampled.std_error)},
+                        {"uniform", to_json(c.uniform.albedo)},
+                        {"uniform_stderr", to_json(c.uniform.std_error)}});
+    emit({{"schema", "loom.furnace-sweep/1"},
+          {"params", params_json(first)},
+          {"theta_o_deg", a.theta_o},
+          {"samples", a.samples},
+          {"seed", a.seed},
+          {"cells", rows}},
+         a.out);
 }
 
 /// The beta_m x beta_n sweep of pbrt's furnace tests with both estimators, as two tables
 /// on stdout (and JSON with --out). Cell k uses seed splitmix64(seed) + k, so cells are
-/// independent of each other.
+/// independent of each other. With sigma_a = 0 the report ends in PASS or FAIL; after a
+/// FAIL it throws Error, so the command exits non-zero.
 void run_sweep(const FurnaceArgs& a) {
     const std::vector<double> betas = {0.1, 0.3, 0.5, 0.7, 0.9};
-    struct Cell {
-        double beta_m, beta_n;
-        fiber::FurnaceResult sampled, uniform;
-    };
-    std::vector<Cell> cells;
+    std::vector<SweepCell> cells;
     Timer timer;
     auto first = chiang_params(a, betas[0], betas[0]);
     for (double bm : betas)
@@ -190,28 +221,21 @@ void run_sweep(const FurnaceArgs& a) {
     std::printf(
         "\nLargest |albedo - 1|: %.4f importance-sampled, %.4f uniform (%.1f s).\n",
         worst_sampled, worst_uniform, timer.seconds());
-    if (first.sigma_a.is_black())
+    const bool white = first.sigma_a.is_black(),
+               pass = worst_sampled <= 0.01 && worst_uniform <= 0.05;
+    if (white)
         std::printf(
             "White furnace (sigma_a = 0): %s (pbrt's bounds: 1 +- 0.01 sampled, "
             "1 +- 0.05 uniform).\n",
-            worst_sampled <= 0.01 && worst_uniform <= 0.05 ? "PASS" : "FAIL");
+            pass ? "PASS" : "FAIL");
+    std::fflush(stdout);
 
-    if (a.out.empty()) return;
-    nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-    for (const Cell& c : cells)
-        rows.push_back({{"beta_m", c.beta_m},
-                        {"beta_n", c.beta_n},
-                        {"sampled", to_json(c.sampled.albedo)},
-                        {"sampled_stderr", to_json(c.sampled.std_error)},
-                        {"uniform", to_json(c.uniform.albedo)},
-                        {"uniform_stderr", to_json(c.uniform.std_error)}});
-    emit({{"schema", "loom.furnace-sweep/1"},
-          {"params", params_json(first)},
-          {"theta_o_deg", a.theta_o},
-          {"samples", a.samples},
-          {"seed", a.seed},
-          {"cells", rows}},
-         a.out);
+    if (!a.out.empty()) write_sweep_json(a, first, cells);
+    require(!white || pass,
+            fmt::format("the white furnace test failed: largest |albedo - 1| {:.4f} "
+                        "sampled (bound 0.01), {:.4f} uniform (bound 0.05)",
+                        worst_sampled, worst_uniform),
+            "furnace --sweep");
 }
 
 }  // namespace
@@ -241,19 +265,24 @@ void add_furnace_command(CLI::App& app) {
     cmd->add_option("--theta-o", args->theta_o, "Longitudinal angle of wo, degrees")
         ->capture_default_str();
     cmd->add_option("--samples", args->samples, "Monte Carlo samples")
+        ->check(integer_in(0, std::numeric_limits<std::int64_t>::max()))
         ->capture_default_str();
-    cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
+    cmd->add_option("--seed", args->seed, "Random seed")
+        ->check(seed_value())
+        ->capture_default_str();
     cmd->add_option("--estimator", args->estimator, "sampled (BCSDF sampling) or uniform")
         ->check(CLI::IsMember({"sampled", "uniform"}))
         ->capture_default_str();
     cmd->add_flag("--sweep", args->sweep,
-                  "Report the beta_m x beta_n sweep with both estimators as a table");
+                  "Report the beta_m x beta_n sweep with both estimators as a table; "
+                  "exit code 2 after a FAIL (or a thread that gains energy)");
     cmd->add_option("--out", args->out, "Write the JSON here instead of standard output");
     cmd->add_option(
         "--thread", args->thread,
         "A fitted thread (loom.thread/1) instead of a Chiang fiber; with --sweep, "
         "its albedo against theta_o");
     cmd->callback([args] {
+        if (!args->out.empty()) check_output_file(args->out);
         if (args->sweep && !args->thread.empty())
             run_thread_sweep(*args);
         else if (args->sweep)

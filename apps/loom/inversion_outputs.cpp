@@ -16,7 +16,7 @@ namespace loom::app {
 std::vector<double> write_inversion_sheets(const inverse::Capture& capture,
                                            const fiber::ThreadParams<double, 3>& params,
                                            const std::filesystem::path& dir) {
-    std::filesystem::create_directories(dir);
+    make_output_directory(dir);
     const fiber::ThreadBcsdf<float, 3> model(fiber::cast_params<float>(params));
     std::vector<double> errors;
     for (std::size_t k = 0; k < capture.photos.size(); ++k) {
@@ -29,8 +29,9 @@ std::vector<double> write_inversion_sheets(const inverse::Capture& capture,
         if (photo.mask)
             for (std::size_t i = 0; i < counts.size(); ++i)
                 counts[i] = photo.mask->pixels[i][0] > 0.5f;
-        io::write_image(dir / (photo.name + "_sheet.png"),
-                        render::difference_sheet(photo.image, rendered));
+        io::write_image(
+            dir / (photo.name + "_sheet.png"),
+            render::difference_sheet(photo.image, rendered, "photo", "render"));
         errors.push_back(
             render::compare_blocks(rendered, photo.image, counts, 1).relative_rms);
     }
@@ -42,8 +43,7 @@ void write_loss_plot(const std::vector<double>& losses,
     const std::filesystem::path data = png.string() + ".json";
     write_file_atomic(data, nlohmann::json{{"losses", losses}}.dump() + "\n");
     run_plot_script("loss.py",
-                    shell_quote(png.string()) + " " + shell_quote(data.string()),
-                    "--loss-plot");
+                    shell_quote(png.string()) + " " + shell_quote(data.string()), png);
 }
 
 }  // namespace loom::app

@@ -16,8 +16,10 @@
 #include <loom/io/capture_file.h>
 #include <loom/io/fit_json.h>
 
+#include "arguments.h"
 #include "commands.h"
 #include "inversion_outputs.h"
+#include "plotting.h"
 
 namespace loom::app {
 
@@ -29,7 +31,7 @@ struct InvertArgs {
     int refinements = inverse::InvertOptions{}.stages.back().refinements;
     int scatterings = inverse::InvertOptions{}.vertices;
     std::string scale = "constant";
-    std::int64_t seed = 0;
+    std::uint64_t seed = 0;
 };
 
 std::string describe(const fiber::ThreadParams<double, 3>& t) {
@@ -52,20 +54,17 @@ std::string describe(const fiber::ThreadParams<double, 3>& t) {
 void run(const InvertArgs& a) {
     require(a.iterations >= 0 && a.iterations <= 100000,
             "--iterations must be in [0, 100000]", "command line");
-    require(a.seed >= 0, "--seed must be >= 0", "command line");
     require(a.refinements >= 0 && a.refinements <= 1000,
             "--refinements must be in [0, 1000]", "command line");
     const inverse::Capture capture = io::read_capture_file(a.capture);
     // The result's directory before the minutes of inversion, not after them.
     const std::filesystem::path out_dir = std::filesystem::path(a.out).parent_path();
-    std::error_code ec;
-    if (!out_dir.empty()) std::filesystem::create_directories(out_dir, ec);
-    require(!ec,
-            fmt::format("cannot create the directory of --out: {} ({})", out_dir.string(),
-                        ec.message()),
-            "command line");
+    if (!out_dir.empty()) make_output_directory(out_dir);
+    check_output_file(a.out);
+    if (!a.sheets.empty()) make_output_directory(a.sheets);
+    if (!a.loss_plot.empty()) check_plot_file(a.loss_plot);
     inverse::InvertOptions options;
-    options.seed = std::uint64_t(a.seed);
+    options.seed = a.seed;
     options.vertices = a.scatterings;
     options.scale = a.scale == "eq5" ? fiber::ScaleForm::Eq5 : fiber::ScaleForm::Constant;
     if (a.iterations > 0)
@@ -122,6 +121,7 @@ void add_invert_command(CLI::App& app) {
                     "Levenberg-Marquardt evaluations after Adam in the last stage")
         ->capture_default_str();
     cmd->add_option("--seed", a->seed, "Seed of the replayed sampling")
+        ->check(seed_value())
         ->capture_default_str();
     cmd->add_option("--scatterings", a->scatterings,
                     "Scattering events on the thread per replayed path (1: direct light)")

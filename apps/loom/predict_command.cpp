@@ -124,13 +124,14 @@ nlohmann::ordered_json photo_errors(const inverse::Capture& capture,
 }
 
 void run(const PredictArgs& a) {
-    if (!a.synthesize.empty()) {
-        require(a.photo_size >= 16 && a.photo_size <= 2048,
-                "--photo-size must be in [16, 2048]", "command line");
-        return synthesize(a.synthesize, a.photo_size, a.chiang);
-    }
     require(a.spp >= 1 && a.spp <= 65536 && a.res >= 16 && a.res <= 4096,
             "--spp must be in [1, 65536] and --res in [16, 4096]", "command line");
+    require(a.photo_size >= 16 && a.photo_size <= 2048,
+            "--photo-size must be in [16, 2048]", "command line");
+    if (!a.synthesize.empty()) {
+        make_output_directory(a.synthesize);
+        return synthesize(a.synthesize, a.photo_size, a.chiang);
+    }
     const fs::path capture_path = a.capture.empty()
                                       ? scenes_dir() / "capture" / "capture.json"
                                       : fs::path(a.capture);
@@ -149,7 +150,7 @@ void run(const PredictArgs& a) {
                        {{"yarns", reference_yarns.string()}, {"res", "16"}});
     }
     const fs::path out(a.out);
-    fs::create_directories(out);
+    make_output_directory(out);
     Timer total;
     nlohmann::ordered_json report = {{"capture", capture_path.string()},
                                      {"pattern", a.pattern}};

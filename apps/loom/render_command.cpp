@@ -16,6 +16,7 @@
 #include <loom/io/scene_xml.h>
 #include <loom/render/path_tracer.h>
 
+#include "arguments.h"
 #include "commands.h"
 
 namespace loom::app {
@@ -25,8 +26,9 @@ namespace {
 struct RenderArgs {
     std::string scene, out = "render.exr", print_scene;
     std::vector<std::string> defines;
-    int spp = 0;
-    std::int64_t seed = -1;
+    int spp = 0;  ///< 0: the scene's
+    std::uint64_t seed = 0;
+    CLI::Option* seed_option = nullptr;  ///< not given: the scene's seed
     bool no_preview = false;
 };
 
@@ -47,8 +49,14 @@ void run(const RenderArgs& a) {
     require(ext == ".exr" || ext == ".png" || ext == ".pfm",
             fmt::format("--out must end in .exr, .png or .pfm, got '{}'", a.out),
             "command line");
-    require(a.spp >= 0 && a.spp <= (1 << 20), "--spp must be in [1, 1048576]",
-            "command line");
+    // What will be written, checked before the minutes of rendering.
+    if (!a.print_scene.empty()) {
+        check_output_file(a.print_scene);
+    } else {
+        check_output_file(out);
+        if (ext == ".exr" && !a.no_preview)
+            check_output_file(std::filesystem::path(out).replace_extension(".png"));
+    }
     // The filenames in the tree are resolved against the scene's path: from an absolute
     // one, a printed scene reads the same files wherever it is written.
     const std::filesystem::path scene_path = a.print_scene.empty()
@@ -63,7 +71,7 @@ void run(const RenderArgs& a) {
     }
     const render::Scene scene = io::build_scene(*root);
     render::RenderOptions options;
-    if (a.seed >= 0) options.seed = std::uint64_t(a.seed);
+    if (a.seed_option->count() > 0) options.seed = a.seed;
     options.spp = a.spp;
     InterruptGuard interrupt;
     options.stop = &interrupt.flag();
@@ -93,8 +101,11 @@ void add_render_command(CLI::App& app) {
         "render", "Render a Mitsuba 3 scene (Loom's subset) with the path tracer");
     cmd->add_option("scene", a->scene, "Scene file (Mitsuba 3 XML)")->required();
     cmd->add_option("-D", a->defines, "Set a scene default: -D name=value (repeatable)");
-    cmd->add_option("--spp", a->spp, "Samples per pixel (default: the scene's sampler)");
-    cmd->add_option("--seed", a->seed, "Sampler seed (default: the scene's)");
+    cmd->add_option("--spp", a->spp, "Samples per pixel (default: the scene's sampler)")
+        ->check(integer_in(1, 1 << 20));
+    a->seed_option =
+        cmd->add_option("--seed", a->seed, "Sampler seed (default: the scene's)")
+            ->check(seed_value());
     cmd->add_option("--out", a->out, "Image to write: .exr (linear), .png (sRGB) or .pfm")
         ->capture_default_str();
     cmd->add_option("--print-scene", a->print_scene,

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
 #include <loom/core/timer.h>
@@ -38,11 +39,13 @@ sim2d::Sim2dParams make_params(Sim2dArgs& a) {
     p.thread_radius = a.thread_radius;
     p.sigma_a = parse_list(a.sigma_a, "--sigma-a");
     p.theta_i_deg = parse_list(a.theta_i, "--theta-i");
+    // Checked even where it does not apply (single, given), like every number flag.
+    const std::vector<double> fiber_radii = parse_list(a.fiber_radius, "--fiber-radius");
     if (a.fibers == "single") {
         p.fibers = sim2d::FiberSource::Single;
     } else if (a.fibers == "random") {
         p.fibers = sim2d::FiberSource::Random;
-        p.fiber_radii = parse_list(a.fiber_radius, "--fiber-radius");
+        p.fiber_radii = fiber_radii;
     } else {
         p.fibers = sim2d::FiberSource::Given;
         p.given = io::read_circles_file(a.fibers, a.thread_radius_option->count() > 0
@@ -59,8 +62,7 @@ void plot(const std::string& json_path, const std::string& png,
     if (params.theta_bins > 0) {
         run_plot_script(
             "sim3d.py",
-            fmt::format("fig10 {} {}", shell_quote(png), shell_quote(json_path)),
-            "--plot " + png);
+            fmt::format("fig10 {} {}", shell_quote(png), shell_quote(json_path)), png);
         return;
     }
     const bool single = params.fibers == sim2d::FiberSource::Single;
@@ -69,11 +71,12 @@ void plot(const std::string& json_path, const std::string& png,
                               : "curves";
     run_plot_script(
         "sim2d.py",
-        fmt::format("{} {} {}", kind, shell_quote(png), shell_quote(json_path)),
-        "--plot " + png);
+        fmt::format("{} {} {}", kind, shell_quote(png), shell_quote(json_path)), png);
 }
 
 void run(Sim2dArgs& a) {
+    if (!a.out.empty()) check_output_file(a.out);
+    if (!a.plot.empty()) check_plot_file(a.plot);
     sim2d::Sim2dParams params = make_params(a);
     if (a.rough)
         require(params.theta_bins >= 1,
@@ -129,18 +132,26 @@ void add_trace_command(CLI::App& app, bool rough) {
         cmd->add_option(
                "--thread-radius", a->thread_radius,
                "R, the thread's radius (for a file: default encloses all fibers)")
+            ->check(finite_number())
             ->capture_default_str();
     cmd->add_option("--fiber-radius", a->fiber_radius, "r, one or a comma list (random)")
         ->capture_default_str();
     cmd->add_option("--gap", p.gap, "d, minimum gap between fibers (random)")
+        ->check(finite_number())
         ->capture_default_str();
     cmd->add_option("--attempts", p.attempts, "M, placement attempts (random)")
+        ->check(integer_in(1, k_int_max))
         ->capture_default_str();
     a->configs_option =
         cmd->add_option("--configs", p.configs, "Random packings per fiber radius")
+            ->check(integer_in(1, k_int_max))
             ->capture_default_str();
-    cmd->add_option("--rays", p.rays, "Rays per configuration")->capture_default_str();
-    cmd->add_option("--eta", p.eta, "Fiber index of refraction")->capture_default_str();
+    cmd->add_option("--rays", p.rays, "Rays per configuration")
+        ->check(integer_in(1, std::numeric_limits<long long>::max()))
+        ->capture_default_str();
+    cmd->add_option("--eta", p.eta, "Fiber index of refraction")
+        ->check(finite_number())
+        ->capture_default_str();
     cmd->add_option("--sigma-a", a->sigma_a,
                     "Absorption coefficients per unit length, comma list (one trace)")
         ->capture_default_str();
@@ -148,20 +159,26 @@ void add_trace_command(CLI::App& app, bool rough) {
                     "Longitudinal incidence angles, degrees, list")
         ->capture_default_str();
     cmd->add_option("--bins", p.bins, "Azimuthal bins over [-180, 180) degrees")
+        ->check(integer_in(2, k_int_max))
         ->capture_default_str();
-    cmd->add_option("--seed", p.seed, "Random seed")->capture_default_str();
+    cmd->add_option("--seed", p.seed, "Random seed")
+        ->check(seed_value())
+        ->capture_default_str();
     cmd->add_option("--max-interactions", p.max_interactions,
                     "Interface events after which a ray counts as lost")
+        ->check(integer_in(1, k_int_max))
         ->capture_default_str();
     cmd->add_flag("--include-unscattered", p.include_unscattered,
                   "Put rays that miss every fiber into the forward bin");
     if (rough) {
         cmd->add_option("--roughness", p.roughness,
                         "GGX alpha of the fiber surfaces, [0, 1]")
+            ->check(finite_number())
             ->capture_default_str();
         cmd->add_option(
                "--theta-bins", p.theta_bins,
                "Longitudinal bins of the outgoing direction over [-90, 90] degrees")
+            ->check(integer_in(1, k_int_max))
             ->capture_default_str();
     }
     cmd->add_option("--out", a->out,

@@ -18,6 +18,7 @@
 #include <loom/yarn/patch_plies.h>
 #include <loom/yarn/relax.h>
 
+#include "arguments.h"
 #include "commands.h"
 #include "json_output.h"
 #include "plotting.h"
@@ -45,6 +46,9 @@ yarn::WeaveDraft load_draft(const std::string& pattern) {
 }
 
 void run(WeaveArgs& a) {
+    for (const std::string& file : {a.out, a.curves, a.obj})
+        if (!file.empty()) check_output_file(file);
+    if (!a.plot.empty()) check_plot_file(a.plot);
     a.relax.validate();
     a.plies.validate();
     const yarn::WeaveDraft full = load_draft(a.pattern);
@@ -121,7 +125,7 @@ void run(WeaveArgs& a) {
         run_plot_script(
             "patch.py",
             fmt::format("views {} {}", shell_quote(a.plot), shell_quote(json.path())),
-            "--plot " + a.plot);
+            a.plot);
 }
 
 }  // namespace
@@ -135,34 +139,48 @@ void add_weave_command(CLI::App& app) {
                     "plain, basket[:N], twill:U/D[:z|s], satin:N[:MOVE], or a .wif file")
         ->required();
     cmd->add_option("--ends", a->layout.ends,
-                    "Warp yarns in the patch (default: the repeat)");
+                    "Warp yarns in the patch, a multiple of the repeat's (default: the "
+                    "repeat)")
+        ->check(integer_in(1, 512));
     cmd->add_option("--picks", a->layout.picks,
-                    "Weft yarns in the patch (default: the repeat)");
+                    "Weft yarns in the patch, a multiple of the repeat's (default: the "
+                    "repeat)")
+        ->check(integer_in(1, 512));
     cmd->add_option("--nodes-per-crossing", a->layout.nodes_per_crossing,
                     "Centerline nodes between two crossings")
+        ->check(integer_in(1, k_int_max))
         ->capture_default_str();
     cmd->add_option("--crimp", a->layout.crimp,
                     "Initial crossing height, in half the two yarns' half-height sum")
+        ->check(finite_number())
         ->capture_default_str();
     cmd->add_option("--flatness", a->layout.flatness,
                     "Yarn height / width, in [0.1, 1] (1: round yarns)")
+        ->check(finite_number())
         ->capture_default_str();
     cmd->add_option("--stretch", a->relax.stretch, "Stretching stiffness k_s")
+        ->check(finite_number())
         ->capture_default_str();
     cmd->add_option("--bend", a->relax.bend, "Bending stiffness k_b (mm^2 k_s)")
+        ->check(finite_number())
         ->capture_default_str();
     cmd->add_option("--contact", a->relax.contact, "Contact stiffness k_c (k_s / mm^2)")
+        ->check(finite_number())
         ->capture_default_str();
     cmd->add_option("--contraction", a->relax.contraction,
                     "Rest length over initial length: the weaving tension")
+        ->check(finite_number())
         ->capture_default_str();
     cmd->add_option("--iterations", a->relax.max_iterations, "Most L-BFGS iterations")
+        ->check(integer_in(1, k_int_max))
         ->capture_default_str();
     cmd->add_flag("--no-relax", a->no_relax, "Keep the initial parametric yarns");
     cmd->add_option("--plies", a->plies.count, "Twisted plies per yarn")
+        ->check(integer_in(1, k_int_max))
         ->capture_default_str();
     cmd->add_option("--ply-pitch", a->plies.pitch,
                     "Yarn length per ply turn, mm (0: 8 yarn radii; negative: S twist)")
+        ->check(finite_number())
         ->capture_default_str();
     cmd->add_option("--out", a->out,
                     "Write the loom.patch/1 JSON here (default: stdout)");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -10,6 +11,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include "support/cli_run.h"
@@ -214,6 +216,108 @@ TEST(Cli, OutWritesTheJsonFile) {
     std::filesystem::remove(path);
 }
 
+/// A fresh scratch directory for one test, removed at its end.
+struct ScratchDir {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path()
+        / ("loom_cli_"
+           + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name())
+           + "_" + std::to_string(::getpid()));
+    ScratchDir() { std::filesystem::create_directories(path); }
+    ~ScratchDir() { std::filesystem::remove_all(path); }
+    std::string operator/(const std::string& name) const {
+        return (path / name).string();
+    }
+};
+
+TEST(Cli, AnUnwritablePlotIsOneLineNamingItBeforeAnyWork) {
+    // /proc takes no new files: found before the simulation, not after it.
+    CliRun r = run("sim2d --fibers single --rays 100000000 --plot /proc/x.png");
+    expect_one_line_error(r, "cannot write the plot: No such file or directory");
+    expect_one_line_error(r, "(/proc/x.png)");
+    const ScratchDir dir;
+    r = run("weave --pattern plain --plot " + dir.path.string());
+    expect_one_line_error(r, "cannot write the plot: it is a directory");
+    EXPECT_EQ(r.err.find("matplotlib"), std::string::npos) << r.err;
+}
+
+TEST(Cli, APlotScriptsFailureIsItsOwnErrorInOneLine) {
+    // A matplotlib that is missing, then one that fails otherwise, for the plot script.
+    const ScratchDir dir;
+    std::filesystem::create_directories(dir.path / "matplotlib");
+    const auto fake = [&](const std::string& init) {
+        std::ofstream(dir / "matplotlib/__init__.py") << init << "\n";
+    };
+    const char* old = std::getenv("PYTHONPATH");
+    const std::string saved = old ? old : "";
+    ::setenv("PYTHONPATH", dir.path.c_str(), 1);
+    fake("raise ImportError('No module named matplotlib', name='matplotlib')");
+    CliRun missing = run("sim2d --rays 100 -q --plot " + (dir / "a.png"));
+    fake("raise RuntimeError('no display of that kind')");
+    CliRun broken = run("sim2d --rays 100 -q --plot " + (dir / "a.png"));
+    if (old)
+        ::setenv("PYTHONPATH", saved.c_str(), 1);
+    else
+        ::unsetenv("PYTHONPATH");
+    expect_one_line_error(missing, "Python module matplotlib is not available");
+    expect_one_line_error(missing, dir / "a.png");
+    expect_one_line_error(broken, "RuntimeError: no display of that kind");
+    EXPECT_EQ(broken.err.find("matplotlib"), std::string::npos) << broken.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "a.png"));
+}
+
+TEST(Cli, SeedsCountsAndSizesOutOfRangeAreErrorsNotWrappedOrIgnored) {
+    for (const char* seed : {"-1", "99999999999999999999", "1e3", "0x10"}) {
+        const std::string s = std::string(" --seed ") + seed;
+        expect_one_line_error(run("sim2d --rays 10" + s), "a seed is an integer");
+        expect_one_line_error(run("furnace --samples 10" + s), "a seed is an integer");
+        expect_one_line_error(run("render scene.xml" + s), "a seed is an integer");
+        expect_one_line_error(run("invert capture.json" + s), "a seed is an integer");
+        expect_one_line_error(run("fit --target t.json" + s), "a seed is an integer");
+    }
+    expect_one_line_error(run("weave --pattern plain --ends -1"), "--ends");
+    expect_one_line_error(run("weave --pattern plain --picks 0"), "--picks");
+    expect_one_line_error(run("render scene.xml --spp 0"), "--spp");
+    expect_one_line_error(run("furnace --samples -1"), "--samples");
+    expect_one_line_error(run("sim2d --rays 99999999999999999999"), "--rays");
+    expect_one_line_error(run("sim2d --thread-radius inf"), "--thread-radius");
+    expect_one_line_error(run("sim2d --fiber-radius nan"), "--fiber-radius");
+    expect_one_line_error(run("weave --pattern plain --flatness nan"), "--flatness");
+    expect_one_line_error(run("predict --synthesize x --spp 0"), "--spp");
+    EXPECT_FALSE(std::filesystem::exists("x"));
+}
+
+TEST(Cli, OutMustBeARegularFileOrANewName) {
+    const ScratchDir dir;
+    // A pipe stands for a device node such as /dev/full.
+    ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0644), 0);
+    CliRun r = run("furnace --samples 10 --out " + (dir / "pipe"));
+    expect_one_line_error(r, "not a regular file");
+    expect_one_line_error(r, dir / "pipe");
+    EXPECT_TRUE(std::filesystem::is_fifo(dir / "pipe"));
+    expect_one_line_error(run("furnace --samples 10 --out " + dir.path.string()),
+                          "it is a directory");
+    expect_one_line_error(run("sim2d --rays 10 --out " + (dir / "pipe")),
+                          "not a regular file");
+    expect_one_line_error(run("render " + std::string(LOOM_SOURCE_DIR)
+                              + "/scenes/hairball.xml --out /proc/x.exr"),
+                          "/proc/x.exr");
+    expect_one_line_error(run("invert " + std::string(LOOM_SOURCE_DIR)
+                              + "/scenes/capture/capture.json --sheets /proc/x"),
+                          "cannot make the directory");
+}
+
+TEST(Cli, AFailedFurnaceReportExitsNonZero) {
+    // Too few samples for the uniform estimator to meet pbrt's bound of 0.05.
+    CliRun r = run("furnace --sweep --samples 300");
+    EXPECT_NE(r.out.find("White furnace (sigma_a = 0): FAIL"), std::string::npos)
+        << r.out;
+    expect_one_line_error(r, "the white furnace test failed");
+    r = run("furnace --sweep --samples 20000 --sigma-a 0.5");  // no PASS/FAIL line
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.find("FAIL"), std::string::npos) << r.out;
+}
+
 // loom fit, on a small random-packing target made once by loom sim2d.
 class CliFit : public ::testing::Test {
 protected:
@@ -352,6 +456,8 @@ TEST_F(CliFit, BadInputsGiveOneLineAndExitCode2) {
     expect_one_line_error(bare_fit("--heights 7 --out " + path("E.json")),
                           "7 offsets: need an even count");
     expect_one_line_error(fit("--sigma-a 0,x"), "--sigma-a");
+    expect_one_line_error(fit("--sigma-a inf"), "'inf' is not a finite number");
+    expect_one_line_error(fit("--theta-i 0,nan"), "--theta-i");
     expect_one_line_error(bare_fit("--restarts many"), "--restarts");
     expect_one_line_error(run("fit --sigma-a 0"), "command line");  // no --target
     EXPECT_FALSE(exists("E.json"));  // nothing written on error
