@@ -13,7 +13,6 @@
 // skips the noisy photos; --scatterings sets the inversion's replay depth (default 6).
 #include <array>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <string>
 
@@ -23,6 +22,8 @@
 #include <loom/core/timer.h>
 #include <loom/inverse/invert.h>
 #include <loom/inverse/synthetic.h>
+
+#include "bench_args.h"
 
 namespace {
 
@@ -59,16 +60,26 @@ int main(int argc, char** argv) {
     int size = 128, clean_spp = 512, noisy_spp = 32, sets = 3;
     loom::inverse::InvertOptions options;
     std::string json_path, only;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (!std::strcmp(argv[i], "--size")) size = std::stoi(argv[i + 1]);
-        if (!std::strcmp(argv[i], "--clean-spp")) clean_spp = std::stoi(argv[i + 1]);
-        if (!std::strcmp(argv[i], "--noisy-spp")) noisy_spp = std::stoi(argv[i + 1]);
-        if (!std::strcmp(argv[i], "--sets")) sets = std::stoi(argv[i + 1]);
-        if (!std::strcmp(argv[i], "--json")) json_path = argv[i + 1];
-        if (!std::strcmp(argv[i], "--set")) only = argv[i + 1];
-        if (!std::strcmp(argv[i], "--scatterings"))
-            options.vertices = std::stoi(argv[i + 1]);
-    }
+    const auto integer = [](int& v) {
+        return [&v](const std::string& s) { v = bench::to_int(s); };
+    };
+    const auto text = [](std::string& v) {
+        return [&v](const std::string& s) { v = s; };
+    };
+    bench::parse_flags(argc, argv,
+                       "usage: invert_roundtrip [--size N] [--clean-spp S] [--noisy-spp "
+                       "S] [--sets K]\n"
+                       "                        [--set NAME] [--scatterings N] [--json "
+                       "FILE]\n"
+                       "Round trips of known threads through photos and the inversion "
+                       "(bench/invert_roundtrip.cpp).\n",
+                       {{"--size", integer(size)},
+                        {"--clean-spp", integer(clean_spp)},
+                        {"--noisy-spp", integer(noisy_spp)},
+                        {"--sets", integer(sets)},
+                        {"--json", text(json_path)},
+                        {"--set", text(only)},
+                        {"--scatterings", integer(options.vertices)}});
     const std::vector<Set> all = {
         // scenes/thread_sim3d.json (fitted to the 3D simulation), dyed
         {"sim3d-dyed", thread({0.15, 0.6, 1.4}, {0.375, 0.165, 0.239},

@@ -8,7 +8,7 @@
 // Prints the build and render times, time per camera sample and the peak resident memory.
 #include <Eigen/Geometry>
 #include <cstdio>
-#include <cstring>
+#include <stdexcept>
 #include <string>
 
 #include <sys/resource.h>
@@ -18,6 +18,8 @@
 #include <loom/render/camera.h>
 #include <loom/render/path_tracer.h>
 #include <loom/yarn/relax.h>
+
+#include "bench_args.h"
 
 namespace {
 
@@ -34,12 +36,23 @@ int main(int argc, char** argv) {
     using namespace loom::render;
     std::string mode = "two-scale";
     int width = 10, spp = 16, threads = 0;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (!std::strcmp(argv[i], "--mode")) mode = argv[i + 1];
-        if (!std::strcmp(argv[i], "--width")) width = std::stoi(argv[i + 1]);
-        if (!std::strcmp(argv[i], "--spp")) spp = std::stoi(argv[i + 1]);
-        if (!std::strcmp(argv[i], "--threads")) threads = std::stoi(argv[i + 1]);
-    }
+    const auto integer = [](int& v) {
+        return [&v](const std::string& s) { v = bench::to_int(s); };
+    };
+    bench::parse_flags(argc, argv,
+                       "usage: render_fabric --mode two-scale|brute --width N [--spp S] "
+                       "[--threads T]\n"
+                       "A plain-weave cloth N patches wide, two-scale or brute force "
+                       "(bench/render_fabric.cpp).\n",
+                       {{"--mode",
+                         [&](const std::string& s) {
+                             if (s != "two-scale" && s != "brute")
+                                 throw std::invalid_argument(s);
+                             mode = s;
+                         }},
+                        {"--width", integer(width)},
+                        {"--spp", integer(spp)},
+                        {"--threads", integer(threads)}});
     set_thread_count(threads);
     Timer timer;
     yarn::PatchLayout layout;

@@ -9,7 +9,6 @@
 // Prints wall time, camera samples per second and the peak resident memory. The second
 // form writes the ball as a Mitsuba 3 bsplinecurve text file instead (scenes/hairball).
 #include <cstdio>
-#include <cstring>
 #include <string>
 
 #include <sys/resource.h>
@@ -19,6 +18,8 @@
 #include <loom/io/image_file.h>
 #include <loom/render/hair_ball.h>
 #include <loom/render/path_tracer.h>
+
+#include "bench_args.h"
 
 namespace {
 
@@ -36,14 +37,24 @@ int main(int argc, char** argv) {
     int threads = 0, spp = 64, rr_depth = 5;
     HairBallParams ball;
     std::string curves_out, image_out;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (!std::strcmp(argv[i], "--threads")) threads = std::stoi(argv[i + 1]);
-        if (!std::strcmp(argv[i], "--spp")) spp = std::stoi(argv[i + 1]);
-        if (!std::strcmp(argv[i], "--curves")) ball.curves = std::stoi(argv[i + 1]);
-        if (!std::strcmp(argv[i], "--rr-depth")) rr_depth = std::stoi(argv[i + 1]);
-        if (!std::strcmp(argv[i], "--write-curves")) curves_out = argv[i + 1];
-        if (!std::strcmp(argv[i], "--out")) image_out = argv[i + 1];
-    }
+    const auto integer = [](int& v) {
+        return [&v](const std::string& s) { v = bench::to_int(s); };
+    };
+    const auto text = [](std::string& v) {
+        return [&v](const std::string& s) { v = s; };
+    };
+    bench::parse_flags(argc, argv,
+                       "usage: render_hairball [--threads N] [--spp N] [--curves N] "
+                       "[--rr-depth N]\n"
+                       "                       [--out IMAGE.exr|.pfm]\n"
+                       "       render_hairball --write-curves FILE [--curves N]\n"
+                       "The hair-ball render benchmark (bench/render_hairball.cpp).\n",
+                       {{"--threads", integer(threads)},
+                        {"--spp", integer(spp)},
+                        {"--curves", integer(ball.curves)},
+                        {"--rr-depth", integer(rr_depth)},
+                        {"--write-curves", text(curves_out)},
+                        {"--out", text(image_out)}});
     if (!curves_out.empty()) {
         const CurveSet set = make_hair_ball(ball);
         std::FILE* f = std::fopen(curves_out.c_str(), "w");
