@@ -199,6 +199,9 @@ TEST(Fabric, BadFabricsAreRefused) {
     Scene bad_size = s;
     bad_size.fabrics[0].patch_u = std::nanf("");
     EXPECT_THROW(PathTracer{bad_size}, Error);
+    FabricDesc huge = f;
+    huge.warp.points[0].z = 3.4e38f;
+    EXPECT_THROW(MicroPatch{huge}, Error);
     EXPECT_THROW(plain_fabric(0), Error);
 }
 

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <loom/core/error.h>
 #include <loom/core/parallel.h>
+#include <loom/render/accel.h>
 #include <loom/render/camera.h>
 #include <loom/render/hair_ball.h>
 #include <loom/render/path_tracer.h>
@@ -79,6 +81,65 @@ TEST(Camera, CentreRayLooksAlongTheCameraAxisAndLeftIsPlusX) {
     EXPECT_NEAR(std::atan2(-d.x, -d.z), 20 * Pi / 180, 1e-5);
     cam.generate({16, 0}, &o, &d);
     EXPECT_GT(d.y, 0);  // the top row looks up
+}
+
+/// The message of the Error that \p f throws; a test failure if it throws none.
+template <typename F>
+std::string error_message(F f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.message();
+    }
+    ADD_FAILURE() << "no Error thrown";
+    return "";
+}
+
+TEST(Camera, OriginsBeyondTheBoundAndSingularTransformsAreRefused) {
+    // Embree asserts on ray origins beyond about 1.8e18: the camera keeps within 1e15.
+    CameraDesc far = camera_at(4, 8, 40);
+    far.to_world(0, 3) = 1e20;
+    EXPECT_EQ(error_message([&] { Camera{far}; }),
+              "the camera's origin (1e+20, 0, 4) is beyond +-1e+15, the largest world "
+              "coordinate Loom renders");
+    CameraDesc flat = camera_at(4, 8, 40);
+    flat.to_world(1, 1) = 0;
+    EXPECT_NE(error_message([&] { Camera{flat}; }).find("singular"), std::string::npos);
+    // A scaled camera is fine, however large the scale: only directions are used.
+    CameraDesc scaled = camera_at(4, 8, 40);
+    scaled.to_world.topLeftCorner<3, 3>() *= 1e300;
+    Camera cam(scaled);
+    Point3f o;
+    Vec3f d;
+    cam.generate({4, 4}, &o, &d);
+    EXPECT_NEAR(d.z, -1, 1e-6);
+}
+
+TEST(Accel, GeometryBeyondTheBoundIsRefusedBeforeEmbreeSeesIt) {
+    Scene s = sphere_scene(Diffuse{});
+    s.shapes.push_back(
+        {TriangleMesh{{{0, 0, 0}, {-1e18f, 0, 0}, {0, 1, 0}}, {}, {}, {{0, 1, 2}}}, 0,
+         RGB(0)});
+    EXPECT_EQ(
+        error_message([&] { PathTracer{s}; }),
+        "a vertex at (-1e+18, 0, 0) is beyond +-1e+15, the largest world coordinate "
+        "Loom renders");
+    try {
+        PathTracer{s};
+    } catch (const Error& e) {
+        EXPECT_EQ(e.where(), "shape 1");
+    }
+    Scene nan = sphere_scene(Diffuse{});
+    std::get<Sphere>(nan.shapes[0].geometry).radius = std::nanf("");
+    EXPECT_NE(error_message([&] { PathTracer{nan}; }).find("radius of nan"),
+              std::string::npos);
+    CurveSet curves;
+    curves.points = {{0, 0, 0}, {1, 0, 0}, {2, 0, 3.4e38f}, {3, 0, 0}};
+    curves.radii = {0.1f, 0.1f, 0.1f, 0.1f};
+    curves.strand_begin = {0};
+    EXPECT_NE(
+        error_message([&] { check_geometry(curves, "curves"); }).find("a control point"),
+        std::string::npos);
 }
 
 // A convex diffuse object under a uniform environment of radiance 1 reflects exactly its

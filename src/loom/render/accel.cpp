@@ -1,10 +1,59 @@
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include <loom/core/error.h>
 #include <loom/render/accel.h>
 #include <loom/render/embree_geometry.h>
 #include <loom/render/scene.h>
 
 namespace loom::render {
 
+namespace {
+
+/// Throws unless each coordinate of \p p is finite and within k_max_coordinate.
+void check_point(const Point3<float>& p, const char* what, const std::string& where) {
+    for (float c : {p.x, p.y, p.z})
+        if (!(std::abs(double(c)) <= k_max_coordinate))
+            throw Error(fmt::format("{} at ({:g}, {:g}, {:g}) is beyond +-{:g}, the "
+                                    "largest world coordinate Loom renders",
+                                    what, p.x, p.y, p.z, k_max_coordinate),
+                        where);
+}
+
+/// Throws unless \p r is finite, >= 0 and within k_max_coordinate.
+void check_radius(float r, const std::string& where) {
+    if (!(r >= 0 && double(r) <= k_max_coordinate))
+        throw Error(fmt::format("a radius of {:g} is not in [0, {:g}], the radii Loom "
+                                "renders",
+                                r, k_max_coordinate),
+                    where);
+}
+
+void check(const TriangleMesh& mesh, const std::string& where) {
+    for (const Point3<float>& p : mesh.positions) check_point(p, "a vertex", where);
+}
+
+void check(const CurveSet& curves, const std::string& where) {
+    for (const Point3<float>& p : curves.points) check_point(p, "a control point", where);
+    for (float r : curves.radii) check_radius(r, where);
+}
+
+void check(const Sphere& sphere, const std::string& where) {
+    check_point(sphere.center, "a sphere", where);
+    check_radius(sphere.radius, where);
+}
+
+}  // namespace
+
+void check_geometry(const std::variant<TriangleMesh, CurveSet, Sphere>& geometry,
+                    const std::string& where) {
+    std::visit([&](const auto& g) { check(g, where); }, geometry);
+}
+
 Accel::Accel(const Scene& scene) {
+    for (std::size_t i = 0; i < scene.shapes.size(); ++i)
+        check_geometry(scene.shapes[i].geometry, fmt::format("shape {}", i));
     m_device = new_embree_device();
     m_scene = rtcNewScene(m_device);
     rtcSetSceneBuildQuality(m_scene, RTC_BUILD_QUALITY_HIGH);

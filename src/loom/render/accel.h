@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <variant>
 #include <vector>
 
 #include <loom/math/vec.h>
@@ -13,6 +15,23 @@ struct RTCGeometryTy;
 namespace loom::render {
 
 struct Scene;
+struct Sphere;
+struct TriangleMesh;
+struct CurveSet;
+
+/// \brief The largest magnitude of a world-space coordinate or radius that Loom traces:
+/// 1e15 (the bound io's readers put on what they read). Embree asserts that a ray's
+/// origin and direction are within about 1.8e18; with every vertex, control point,
+/// sphere and the camera within 1e15, every ray the renderer makes is.
+inline constexpr double k_max_coordinate = 1e15;
+
+/// \brief Throws Error at \p where unless \p geometry can be traced: every position,
+/// control point and sphere centre finite and of magnitude at most k_max_coordinate in
+/// each coordinate, and every radius finite, >= 0 and at most k_max_coordinate. The
+/// message names the first offending value and the limit ("a vertex at (1e+18, 0,
+/// 0) is beyond +-1e+15, the largest world coordinate Loom renders").
+void check_geometry(const std::variant<TriangleMesh, CurveSet, Sphere>& geometry,
+                    const std::string& where);
 
 /// A ray-shape intersection as Embree reports it.
 struct Hit {
@@ -37,6 +56,7 @@ struct CurvePoint {
 /// Geometry ids are shape indices; a curve hit's prim is a piece. Thread-safe queries.
 class Accel {
 public:
+    /// Throws Error (check_geometry, at "shape <index>") for a shape it cannot trace.
     explicit Accel(const Scene& scene);
     ~Accel();
     Accel(const Accel&) = delete;

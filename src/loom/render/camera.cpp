@@ -1,7 +1,10 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include <loom/core/error.h>
+#include <loom/render/accel.h>
 #include <loom/render/camera.h>
 
 namespace loom::render {
@@ -14,12 +17,27 @@ Camera::Camera(const CameraDesc& desc)
     require(std::isfinite(desc.fov_deg) && desc.fov_deg > 0 && desc.fov_deg < 180,
             "fov must be in (0, 180) degrees", "sensor");
     require(desc.to_world.allFinite(), "camera transform must be finite", "sensor");
+    const Eigen::Vector3d origin = desc.to_world.topRightCorner<3, 1>();
+    require(origin.cwiseAbs().maxCoeff() <= k_max_coordinate,
+            fmt::format("the camera's origin ({:g}, {:g}, {:g}) is beyond +-{:g}, the "
+                        "largest world coordinate Loom renders",
+                        origin.x(), origin.y(), origin.z(), k_max_coordinate),
+            "sensor");
+    // Ray directions are normalised, so the 3x3 part may be scaled: to a largest entry
+    // of 1, where float products cannot overflow. A singular one would give zero (or
+    // NaN) directions.
+    const Eigen::Matrix3d linear = desc.to_world.topLeftCorner<3, 3>();
+    const double largest = linear.cwiseAbs().maxCoeff();
+    require(largest > 0 && std::abs((linear / largest).determinant()) >= 1e-6,
+            "the camera's to_world is singular (its 3x3 part maps some direction to "
+            "nearly zero)",
+            "sensor");
     const float t = std::tan(float(desc.fov_deg * Pi / 360));
     const float aspect = m_width / m_height;
     m_tan_x = desc.fov_along_x ? t : t * aspect;
     m_tan_y = desc.fov_along_x ? t / aspect : t;
-    m_rotation = desc.to_world.topLeftCorner<3, 3>().cast<float>();
-    m_origin = desc.to_world.topRightCorner<3, 1>().cast<float>();
+    m_rotation = (linear / largest).cast<float>();
+    m_origin = origin.cast<float>();
 }
 
 void Camera::generate(Point2f film, Point3f* origin, Vec3f* direction) const {

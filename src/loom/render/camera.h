@@ -11,6 +11,9 @@ namespace loom::render {
 /// image's left is the camera's +x and its top is +y.
 class Camera {
 public:
+    /// Throws Error for a film outside 1 to 16384 pixels per side, a fov outside (0,
+    /// 180), a to_world that is not finite or whose 3x3 part is singular, and an origin
+    /// beyond k_max_coordinate (accel.h).
     explicit Camera(const CameraDesc& desc);
 
     /// Origin and unit direction of the ray through film position \p film.

@@ -2,7 +2,10 @@
 #include <atomic>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include <loom/core/error.h>
+#include <loom/render/accel.h>
 #include <loom/render/embree_geometry.h>
 #include <loom/render/fabric.h>
 
@@ -91,10 +94,14 @@ CurveSet tiled(const CurveSet& set, const FabricDesc& f, int nx, int ny) {
 }
 
 MicroPatch::MicroPatch(const FabricDesc& f) : m_ax(f.ax), m_by(f.by) {
-    require(std::isfinite(f.ax) && std::isfinite(f.by) && f.ax > 0 && f.by > 0,
-            "the patch lattice must be positive", "fabric");
+    require(f.ax > 0 && f.by > 0 && f.ax <= k_max_coordinate && f.by <= k_max_coordinate,
+            fmt::format("the patch lattice must be positive and at most {:g}",
+                        k_max_coordinate),
+            "fabric");
     require(f.warp.strand_count() + f.weft.strand_count() > 0, "the patch has no yarns",
             "fabric");
+    check_geometry(f.warp, "fabric warp");
+    check_geometry(f.weft, "fabric weft");
     m_z_min = 1e30f;
     m_z_max = -1e30f;
     for (const CurveSet* set : {&f.warp, &f.weft}) {

@@ -66,6 +66,8 @@ struct MicroTrace {
 /// radius), so that every yarn surface inside the cell is found there.
 class MicroPatch {
 public:
+    /// Throws Error for a lattice that is not positive and within k_max_coordinate
+    /// (accel.h), a patch without yarns and yarns that check_geometry rejects.
     explicit MicroPatch(const FabricDesc& fabric);
     ~MicroPatch();
     MicroPatch(const MicroPatch&) = delete;
