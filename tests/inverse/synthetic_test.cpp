@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <loom/core/error.h>
+#include <loom/inverse/capture.h>
 #include <loom/inverse/replay.h>
 #include <loom/inverse/synthetic.h>
 
@@ -40,6 +42,25 @@ TEST(Synthetic, AppearanceDifferenceMeasuresHowDifferentThreadsLook) {
     EXPECT_GT(d, 0.1);
     EXPECT_LT(d, std::pow(1.1, k_max_replay_vertices) - 1);
     EXPECT_LT(d, 0.15);
+}
+
+// A long thread's ply fit is a dense system of 8 control points a turn: 65,536 turns
+// (`thread.end = [0, 0, 65536]`) threw std::bad_alloc, 1e6 ran for minutes.
+TEST(StraightThread, MoreTurnsThanTheLimitAreRefusedBeforeTheFit) {
+    StraightThread t;
+    t.start = {0, 0, 0};
+    t.end = {0, 0, 65536};
+    t.pitch = 1;
+    try {
+        straight_thread_curves(t);
+        ADD_FAILURE() << "no Error thrown";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.message(),
+                  "the plies make 65536 turns (axis length 65536 / pitch 1); at most 100 "
+                  "are supported");
+    }
+    t.end = {0, 0, k_max_thread_turns};
+    EXPECT_EQ(straight_thread_curves(t).strand_count(), std::size_t(t.plies));
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include <loom/core/error.h>
 #include <loom/inverse/capture.h>
 #include <loom/yarn/plies.h>
@@ -19,6 +21,12 @@ void StraightThread::validate() const {
             "the ply radius must be in [0, thread radius]", "thread");
     require(std::isfinite(pitch) && pitch != 0 && std::abs(pitch) < 1e6,
             "the ply pitch must be finite and non-zero", "thread");
+    const double turns = distance(start, end) / std::abs(pitch);
+    require(turns <= k_max_thread_turns,
+            fmt::format("the plies make {:g} turns (axis length {:g} / pitch {:g}); at "
+                        "most {:g} are supported",
+                        turns, distance(start, end), std::abs(pitch), k_max_thread_turns),
+            "thread");
 }
 
 render::CurveSet straight_thread_curves(const StraightThread& t) {

@@ -8,6 +8,11 @@
 
 namespace loom::inverse {
 
+/// \brief The most turns a StraightThread's plies may make (axis length / |pitch|): each
+/// ply's B-spline fit takes 8 control points a turn and solves a dense system of them,
+/// so the work grows with the cube of the turns.
+inline constexpr double k_max_thread_turns = 100;
+
 /// \brief A straight plied thread (supplement eqs. 6-7): K plies of radius ply_radius on
 /// a helix of radius thread_radius - ply_radius around the axis from \c start to \c end,
 /// one turn per |pitch| of axis length (the sign of pitch is the twist).
@@ -18,7 +23,8 @@ struct StraightThread {
     double ply_radius = 0;  ///< 0: packed, R sin(pi/K) / (1 + sin(pi/K))
     double pitch = 0.8;
 
-    /// Throws Error naming the first setting out of range.
+    /// Throws Error naming the first setting out of range, including more than
+    /// k_max_thread_turns turns.
     void validate() const;
 };
 
