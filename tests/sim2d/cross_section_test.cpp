@@ -64,6 +64,22 @@ TEST(CrossSection, RejectsBadPackingParameters) {
     EXPECT_THROW(random_packing({std::nan(""), 1, 0.05, 10}, rng), Error);
 }
 
+TEST(CrossSection, PackingsThatCouldHoldTooManyFibersAreRefusedBeforeAllocating) {
+    // R / r = 1e6 made a grid of 1e12 cells (std::bad_alloc): the fiber count bound
+    // (R / r)^2 is checked first.
+    Rng rng(0, 0);
+    try {
+        random_packing({1e6, 1, 0.05, 10}, rng);
+        ADD_FAILURE() << "no Error thrown";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.message(),
+                  "thread radius 1e+06 / fiber radius 1: up to 1e+12 fibers would fit, "
+                  "more than the 1e+06 supported (R / r at most 1000)");
+    }
+    // At the bound a packing is made.
+    EXPECT_FALSE(random_packing({1000, 1, 0.05, 10}, rng).fibers.empty());
+}
+
 TEST(CrossSection, ValidateFindsOverlapsAndStrays) {
     CrossSection overlap{10, {{0, 0, 1}, {1.5, 0, 1}}};
     try {

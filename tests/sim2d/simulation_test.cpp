@@ -179,4 +179,19 @@ TEST(Sim2d, RejectsBadParameters) {
     rejects(p);
 }
 
+TEST(Sim2d, TooManyPossibleFibersAreRefusedUpFront) {
+    // `loom sim2d --fibers random --thread-radius 1e6 --fiber-radius 1` (std::bad_alloc):
+    // validate bounds the fiber count before any packing is made.
+    Sim2dParams p = random({1.0}, 1, 10);
+    p.thread_radius = 1e6;
+    try {
+        p.validate();
+        ADD_FAILURE() << "no Error thrown";
+    } catch (const Error& e) {
+        EXPECT_NE(e.message().find("more than the 1e+06 supported"), std::string::npos)
+            << e.message();
+        EXPECT_EQ(e.where(), "sim2d");
+    }
+}
+
 }  // namespace loom::sim2d

@@ -58,6 +58,17 @@ private:
 
 }  // namespace
 
+void check_fiber_count(double thread_radius, double fiber_radius,
+                       const std::string& where) {
+    const double ratio = thread_radius / fiber_radius;
+    require(ratio * ratio <= double(k_max_fibers),
+            fmt::format("thread radius {:g} / fiber radius {:g}: up to {:.3g} fibers "
+                        "would fit, more than the {:g} supported (R / r at most {:g})",
+                        thread_radius, fiber_radius, ratio * ratio, double(k_max_fibers),
+                        std::sqrt(double(k_max_fibers))),
+            where);
+}
+
 CrossSection random_packing(const PackingParams& p, Rng& rng) {
     const std::string where = "random packing";
     require(std::isfinite(p.thread_radius) && p.thread_radius > 0,
@@ -71,6 +82,7 @@ CrossSection random_packing(const PackingParams& p, Rng& rng) {
             fmt::format("gap {} must be in [0, thread radius)", p.gap), where);
     require(p.attempts >= 1 && p.attempts <= 100'000'000,
             fmt::format("attempts {} must be in [1, 1e8]", p.attempts), where);
+    check_fiber_count(p.thread_radius, p.fiber_radius, where);
 
     const double r = p.fiber_radius, reach = p.thread_radius - r;
     const double min_dist2 = (2 * r + p.gap) * (2 * r + p.gap);
@@ -96,8 +108,9 @@ void validate(const CrossSection& s, const std::string& where) {
     require(std::isfinite(s.boundary_radius) && s.boundary_radius > 0,
             fmt::format("boundary radius {} must be positive", s.boundary_radius), where);
     require(!s.fibers.empty(), "the cross-section has no fibers", where);
-    require(s.fibers.size() <= 1'000'000,
-            fmt::format("{} fibers is more than the 1e6 supported", s.fibers.size()),
+    require(s.fibers.size() <= k_max_fibers,
+            fmt::format("{} fibers is more than the {:g} supported", s.fibers.size(),
+                        double(k_max_fibers)),
             where);
     const double R = s.boundary_radius;
     for (std::size_t i = 0; i < s.fibers.size(); ++i) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <loom/core/rng.h>
@@ -26,6 +27,16 @@ struct CrossSection {
 /// The single circle: the thread is one fiber of radius \p radius.
 CrossSection single_circle(double radius);
 
+/// The most fibers a cross-section may hold.
+inline constexpr std::size_t k_max_fibers = 1'000'000;
+
+/// \brief Throws Error at \p where when more than k_max_fibers fibers of radius \p
+/// fiber_radius could fit in a thread of radius \p thread_radius, by the ratio of their
+/// areas (R / r)^2, an upper bound of the count: the check that comes before a packing
+/// allocates anything for them.
+void check_fiber_count(double thread_radius, double fiber_radius,
+                       const std::string& where);
+
 /// Random sequential addition (supplement sec. 1.2).
 struct PackingParams {
     double thread_radius = 10;  ///< R, boundary radius
@@ -36,7 +47,7 @@ struct PackingParams {
 
 /// \brief A random packing: each of the M attempts draws a centre uniform in the disc of
 /// radius R - r and keeps it if its edge is at least d from every kept fiber.
-/// Throws Error for parameters out of range.
+/// Throws Error for parameters out of range, including check_fiber_count's.
 CrossSection random_packing(const PackingParams& params, Rng& rng);
 
 /// \brief Checks that \p section is usable by the tracer: a positive finite boundary, and

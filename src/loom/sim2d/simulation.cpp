@@ -113,11 +113,13 @@ void Sim2dParams::validate() const {
     if (fibers == FiberSource::Random) {
         require(!fiber_radii.empty(), "random fibers need at least one fiber radius",
                 where);
-        for (double r : fiber_radii)
+        for (double r : fiber_radii) {
             require(positive_finite(r) && r < thread_radius,
                     fmt::format("fiber radius {} must be in (0, thread radius {})", r,
                                 thread_radius),
                     where);
+            check_fiber_count(thread_radius, r, where);
+        }
         require(std::isfinite(gap) && gap >= 0 && gap < thread_radius,
                 fmt::format("gap {} must be in [0, thread radius)", gap), where);
         require(attempts >= 1 && attempts <= 100'000'000,
