@@ -118,7 +118,12 @@ void run(FitArgs& a) {
     Timer timer;
     std::vector<fit::FitResult> results =
         fit::fit_groups(groups, options, &interrupt.flag());
+    // fit_groups leaves fits out only when its stop flag is set: a fit missing without a
+    // Ctrl-C is not an interruption, and must not be reported as one.
     const bool complete = results.size() == n_fits;
+    require(complete || interrupt.interrupted(),
+            fmt::format("{} of {} fits did not finish", n_fits - results.size(), n_fits),
+            "fit");
     for (const fit::FitResult& r : results) {
         const fit::TargetGroup& g = groups[size_t(r.group)];
         for (const fit::AngleFit& f : r.angles)

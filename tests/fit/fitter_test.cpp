@@ -132,6 +132,35 @@ TEST(Fitter, RejectsMalformedTargets) {
     EXPECT_THROW(fit_groups({}, options(ModelKind::Thread, false)), Error);
 }
 
+TEST(Fitter, ATargetWhoseNormOverflowsIsRejected) {
+    // One bin of 1e308 is finite, its square is not: the loss (divided by the squared
+    // norm) would be NaN and the fit dropped, which the CLI took for an interruption.
+    TargetGroup group;
+    group.angles = {{0, std::vector<double>(90, 0.1)}};
+    group.angles[0].intensity[45] = 1e308;
+    FitOptions o = options(ModelKind::Thread, false);
+    o.adam.max_iterations = 10;
+    try {
+        fit_groups({group}, o);
+        ADD_FAILURE() << "no Error thrown";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.message(),
+                  "target at theta_i = 0 has bins too large for a fit: the sum of their "
+                  "squares overflows a double (largest bin 1e+308)");
+    }
+    // A finite norm passes the check; a fit that then diverges (this bin of 1e100 sends
+    // every restart to a non-finite loss) is an Error too, not a fit left out.
+    group.angles[0].intensity[45] = 1e100;
+    try {
+        fit_groups({group}, o);
+        ADD_FAILURE() << "no Error thrown";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.message(),
+                  "the fit of the target at theta_i = 0 (sigma_a = 0) ended with a "
+                  "non-finite loss in every restart");
+    }
+}
+
 // The supplement's energy test (Fig. 9): the thread BCSDF fitted to the non-absorbing
 // multi-fiber simulation never scatters more than it receives, at any theta_o, and it
 // keeps the energy the simulation scattered.

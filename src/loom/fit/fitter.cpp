@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -60,6 +61,13 @@ void check_target(const FitTarget& t, size_t bins, int theta_bins) {
         norm += v * v;
     }
     require(norm > 0, fmt::format("target at theta_i = {} is all zero", t.theta_i_deg),
+            "fit");
+    // The loss divides by the squared norm: it must be a finite double.
+    require(std::isfinite(norm),
+            fmt::format("target at theta_i = {} has bins too large for a fit: the sum of "
+                        "their squares overflows a double (largest bin {:g})",
+                        t.theta_i_deg,
+                        *std::max_element(t.intensity.begin(), t.intensity.end())),
             "fit");
 }
 
@@ -212,7 +220,13 @@ std::vector<FitResult> fit_groups(const std::vector<TargetGroup>& groups,
                 best.values = restarts[unit].adam.u;
             }
         }
-        if (!finished || !std::isfinite(best.loss)) continue;
+        if (!finished) continue;
+        require(std::isfinite(best.loss),
+                fmt::format("the fit of the target at theta_i = {} (sigma_a = {}) ended "
+                            "with a non-finite loss in every restart",
+                            jobs[job].targets[0]->theta_i_deg,
+                            groups[size_t(jobs[job].group)].sigma_a),
+                "fit");
         const AzimuthalModel& model = models[job];
         best.group = jobs[job].group;
         best.parameters = model.parameters();

@@ -75,8 +75,9 @@ inline constexpr int MaxParameters = 16;
 /// Each fit runs options.restarts deterministic restarts and keeps the lowest loss; the
 /// restarts of all fits run in parallel and are reduced in order, so results depend on
 /// the seed only. Fits are returned in group order, then angle order. If \p stop becomes
-/// true, fits not yet started are skipped (the returned list is then shorter). Throws
-/// Error for empty or malformed targets.
+/// true, fits not yet started are skipped (the returned list is then shorter; only
+/// then). Throws Error for empty or malformed targets (including bins whose squared norm
+/// overflows a double) and for a fit whose every restart ends with a non-finite loss.
 std::vector<FitResult> fit_groups(const std::vector<TargetGroup>& groups,
                                   const FitOptions& options,
                                   const std::atomic<bool>* stop = nullptr);
