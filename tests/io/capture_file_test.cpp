@@ -470,6 +470,14 @@ const std::vector<BadCase>& bad_cases() {
          ": photos[0].camera.origin", "expected 3 numbers"},
         {"origin huge", [](json& j) { photo_a(j)["camera"]["origin"][2] = 1e300; },
          ": photos[0].camera.origin[2]", "expected a number in"},
+        {"to_world entry huge",
+         [](json& j) {
+             json& c = photo_a(j)["camera"];
+             for (const char* key : {"origin", "target", "up"}) c.erase(key);
+             c["to_world"] = {-1e308, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+         },
+         ": photos[0].camera.to_world[0]",
+         "-1e+308 is out of range: expected a number in [-1e+15, 1e+15]"},
         {"null fov (NaN as nlohmann writes it)",
          [](json& j) { photo_a(j)["camera"]["fov"] = nullptr; }, ": photos[0].camera.fov",
          "expected a number"},
@@ -554,6 +562,14 @@ const std::vector<BadCase>& bad_cases() {
          "expected a number in [0, 0.1]"},
         {"zero pitch", [](json& j) { j["thread"]["pitch"] = 0; }, ": thread.pitch",
          "non-zero"},
+        {"a thread of 65536 turns (a dense fit of 500,000 control points)",
+         [](json& j) {
+             j["thread"]["end"] = {0, 0, 65536};
+             j["thread"]["pitch"] = 1;
+         },
+         ": thread",
+         "the plies make 65536 turns (axis length 65536 / pitch 1); at most 100 are "
+         "supported"},
         {"end at start",
          [](json& j) {
              j["thread"]["end"] = {0, -3, 0};

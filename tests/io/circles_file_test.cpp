@@ -47,10 +47,17 @@ TEST(CirclesFile, ErrorsNameTheFileAndLine) {
     EXPECT_NE(error_of(overlap).find("overlap"), std::string::npos);
     auto outside = write("outside.txt", "5 0 1\n");
     EXPECT_NE(error_of(outside, 3.0).find("not inside"), std::string::npos);
+    auto huge = write("huge.txt", "0 0 1\n1e18 0 1\n");
+    EXPECT_NE(error_of(huge).find("1e+18 is out of range: expected a number in "
+                                  "[-1e+15, 1e+15] ("
+                                  + huge.string() + ":2)"),
+              std::string::npos)
+        << error_of(huge);
+    EXPECT_NE(error_of("/proc/self/mem").find("cannot read the file"), std::string::npos);
     auto empty = write("empty.txt", "# nothing\n");
     EXPECT_NE(error_of(empty).find("no circles"), std::string::npos);
     EXPECT_NE(error_of("/no/such/file.txt").find("cannot open"), std::string::npos);
-    for (auto& p : {bad, extra, negative, overlap, outside, empty})
+    for (auto& p : {bad, extra, negative, overlap, outside, huge, empty})
         std::filesystem::remove(p);
 }
 

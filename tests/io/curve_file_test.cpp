@@ -116,6 +116,9 @@ TEST(CurveFile, BadTextNamesTheLine) {
         {"0 nan 0 1\n", ":1", "not a finite float"},
         {"0 0 0 inf\n", ":1", "not a finite float"},
         {"0 0 0 1e40\n", ":1", "not a finite float"},
+        {"0 0 3.4e38 1\n", ":1",
+         "3.4e38 is out of range: expected a number in [-1e+15, 1e+15]"},
+        {"0 0 0 1e16\n", ":1", "1e16 is out of range"},
         {"# a comment\n" + four, ":1", "found 3 values"},
     };
     for (std::size_t k = 0; k < cases.size(); ++k) {

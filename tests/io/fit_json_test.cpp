@@ -420,6 +420,39 @@ TEST(FitJson, JointThreadFitDocument) {
     check_fit_document(fit::ModelKind::Thread, true);
 }
 
+/// The Error that reading the thread file \p path throws; a test failure if none.
+Error thread_file_error(const std::filesystem::path& path) {
+    try {
+        read_thread_file(path);
+    } catch (const Error& e) {
+        return e;
+    }
+    ADD_FAILURE() << "no Error thrown";
+    return Error("");
+}
+
+TEST(ThreadFile, DeepNestingIsAnErrorNotAStackOverflow) {
+    // Every JSON document Loom reads goes through read_json_document, with its limit.
+    TempDir dir("fit_json_deep");
+    auto nested = [](int depth) {
+        return "{\"schema\": \"loom.thread/1\", \"x\": " + std::string(depth, '[')
+               + std::string(depth, ']') + "}";
+    };
+    // 99 arrays inside the document stay within the 100 levels: the schema's own
+    // checks come next.
+    EXPECT_EQ(
+        thread_file_error(dir.write("t.json", nested(99))).message().find("nesting"),
+        std::string::npos);
+    for (int depth : {100, 100'000}) {
+        const Error e = thread_file_error(dir.write("t.json", nested(depth)));
+        EXPECT_EQ(e.message(), "nesting deeper than 100 levels") << depth;
+        EXPECT_EQ(e.where(), (dir.path() / "t.json").string());
+    }
+    const Error unreadable = thread_file_error("/proc/self/mem");
+    EXPECT_EQ(unreadable.message(), "cannot read the file");
+    EXPECT_EQ(unreadable.where(), "/proc/self/mem");
+}
+
 TEST(FitJson, ZhuFitDocuments) {
     check_fit_document(fit::ModelKind::ZhuLike, false);
     check_fit_document(fit::ModelKind::ZhuImproved, true);

@@ -133,6 +133,9 @@ TEST(ObjFile, BadInputNamesTheLine) {
         {tri + "f 1/1/1/1 2 3\n", ":4", "malformed corner"},
         {tri + "f a 2 3\n", ":4", "expected a position index, found 'a'"},
         {tri + "curv 0 1 1 2\n", ":4", "unsupported OBJ statement 'curv'"},
+        {"v 0 0 0\nv 0 2e15 0\n", ":2",
+         "2e15 is out of range: expected a number in [-1e+15, 1e+15]"},
+        {tri + "vn 0 -1e20 0\n", ":4", "-1e20 is out of range"},
     };
     for (std::size_t k = 0; k < cases.size(); ++k) {
         const auto path = dir.write("bad" + std::to_string(k) + ".obj", cases[k].text);
@@ -284,6 +287,8 @@ TEST(PlyFile, BadAsciiNamesTheLine) {
     const std::vector<Case> cases = {
         {head + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", ":11", "found 'zero'"},
         {head + "0 0 0\n1 0 0\n0 nan 0\n3 0 1 2\n", ":12", "NaN or infinite y"},
+        {head + "0 0 0\n1 0 0\n0 -3e30 0\n3 0 1 2\n", ":12",
+         "vertex 2: y = -3e+30 is out of range: expected a number in [-1e+15, 1e+15]"},
         {head + verts + "3 0 1 3\n", ":13", "refers to vertex 3"},
         {head + verts + "3 0 1 -1\n", ":13", "refers to vertex -1"},
         {head + verts + "2 0 1\n", ":13", "has 2 corners"},

@@ -509,6 +509,83 @@ TEST(SceneBuild, PatchTilesShiftByTheLattice) {
         expect_near(vec(two.points[warp_points + i]), vec(two.points[i]) + lattice_a);
 }
 
+TEST(SceneBuild, ZeroVertexNormalsAreReplacedByTheFacesNormal) {
+    // `vn 0 0 0` (and a PLY's nx ny nz of 0) shade with the faces' normal, as in pbrt
+    // and Mitsuba; it never reaches the renderer as a zero (NaN once normalised).
+    TempDir dir("scene_build_zero_normals");
+    dir.write("zero.obj",
+              "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 0\nvn 0 0 -1\n"
+              "f 1//1 2//1 3//2\nf 2//1 4//1 3//2\n");
+    dir.write("zero.ply",
+              "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+              "y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float "
+              "nz\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+              "0 0 0 0 0 0\n1 0 0 0 0 0\n0 1 0 0 0 1\n3 0 1 2\n");
+    for (const char* file : {"obj\"><string name=\"filename\" value=\"zero.obj",
+                             "ply\"><string name=\"filename\" value=\"zero.ply"}) {
+        const render::Scene s =
+            build(k_sensor + "<shape type=\"" + file
+                      + "\"/><transform name=\"to_world\"><scale value=\"2\"/>"
+                        "</transform></shape>",
+                  dir);
+        const auto& mesh = std::get<TriangleMesh>(s.shapes.at(0).geometry);
+        ASSERT_EQ(mesh.normals.size(), mesh.positions.size()) << file;
+        for (const Normal3<float>& n : mesh.normals) {
+            // The faces face +z; the one given normal (0, 0, -1 or +1) stays as it is.
+            EXPECT_FLOAT_EQ(vec(n).norm(), 1) << file;
+            EXPECT_FLOAT_EQ(std::abs(n.z), 1) << file;
+        }
+    }
+}
+
+TEST(SceneBuild, WorldCoordinatesBeyondTheBoundAreErrorsAtTheShape) {
+    // Each number is within +-1e15, their product is not: the built geometry is checked
+    // before the renderer (and Embree) sees it.
+    TempDir dir("scene_build_world_bound");
+    const Error rectangle = build_error(
+        k_sensor
+            + "<shape type=\"rectangle\">\n<transform name=\"to_world\"><scale "
+              "value=\"-1e10\"/><scale value=\"1e10\"/></transform></shape>",
+        dir);
+    EXPECT_EQ(rectangle.message(),
+              "a vertex at (1e+20, 1e+20, 0) is beyond +-1e+15, the largest world "
+              "coordinate Loom renders");
+    EXPECT_EQ(rectangle.where(), "<string>:3");
+    const Error sphere = build_error(
+        k_sensor
+            + "<shape type=\"sphere\">\n<float name=\"radius\" value=\"1e10\"/>"
+              "<transform name=\"to_world\"><scale value=\"1e10\"/></transform></shape>",
+        dir);
+    EXPECT_EQ(sphere.message(),
+              "a radius of 1e+20 is not in [0, 1e+15], the radii Loom renders");
+    const Error camera = build_error(
+        "<sensor type=\"perspective\">\n<transform name=\"to_world\"><translate "
+        "x=\"1e15\"/><translate x=\"1e15\"/></transform></sensor>",
+        dir);
+    EXPECT_EQ(camera.message(),
+              "the camera's origin (2e+15, 0, 0) is beyond +-1e+15, the largest world "
+              "coordinate Loom renders");
+    EXPECT_EQ(camera.where(), "<string>:3");
+}
+
+TEST(SceneBuild, PatchCoordinatesBeyondTheBoundAreErrors) {
+    TempDir dir("scene_build_patch_bound");
+    write_full_scene_files(dir);
+    write_patch(dir);
+    nlohmann::json doc = nlohmann::json::parse(std::ifstream(dir.path() / "plain.json"));
+    doc["yarns"][0]["plies"][0]["control_points"][1][0] = 3.4e38;
+    dir.write("huge.json", doc.dump());
+    const Error e = build_error(k_sensor
+                                    + "<shape type=\"patch\"><string name=\"filename\" "
+                                      "value=\"huge.json\"/>"
+                                    + k_thread_bsdf + "</shape>",
+                                dir);
+    EXPECT_EQ(e.message(),
+              "control_points[1] 3.4e+38 is out of range: expected a number in [-1e+15, "
+              "1e+15]");
+    EXPECT_EQ(e.where(), (dir.path() / "huge.json").string() + ": yarns[0].plies[0]");
+}
+
 TEST(SceneBuild, PatchWarpAndWeftBsdfsGiveTwoShapes) {
     TempDir dir("scene_build_patch_roles");
     write_full_scene_files(dir);

@@ -378,6 +378,115 @@ TEST(SceneXml, ErrorsCarryTheLine) {
     }
 }
 
+/// \p n objects nested in each other: `<bsdf type="twosided">` around ... around one.
+std::string nested_bsdfs(int n) {
+    std::string text;
+    for (int i = 0; i < n; ++i) text += "<bsdf type=\"twosided\">";
+    for (int i = 0; i < n; ++i) text += "</bsdf>";
+    return text;
+}
+
+TEST(SceneXml, DeepNestingIsAnErrorNotAStackOverflow) {
+    // 100 levels (the scene's contents are level 1) still parse.
+    ObjectPtr deep =
+        parse(scene("<shape type=\"sphere\">" + nested_bsdfs(99) + "</shape>"));
+    const SceneObject* object = deep.get();
+    int levels = 0;
+    for (; !object->children.empty(); ++levels) object = object->children[0].get();
+    EXPECT_EQ(levels, 100);
+
+    for (int n : {100, 100'000}) {
+        Error e = parse_error(
+            scene("<shape type=\"sphere\">\n" + nested_bsdfs(n) + "</shape>"));
+        EXPECT_EQ(e.message(), "nesting deeper than 100 levels") << n;
+        EXPECT_EQ(e.where(), "<string>:3") << n;
+    }
+}
+
+TEST(SceneXml, RefsCountTowardsTheNestingDepth) {
+    // Each level refers to the one before: 60 objects in the text, 60 levels in the
+    // tree, and a ref to the last inside 41 more levels would make 101.
+    std::string text = "<bsdf type=\"diffuse\" id=\"b0\"/>\n";
+    for (int i = 1; i < 60; ++i)
+        text += fmt::format(
+            "<bsdf type=\"twosided\" id=\"b{}\"><ref id=\"b{}\"/></bsdf>\n", i, i - 1);
+    auto ref_inside = [&](int levels) {
+        std::string open, close;
+        for (int i = 0; i < levels; ++i)
+            open += "<bsdf type=\"twosided\">", close += "</bsdf>";
+        return scene(text + open + "\n<ref id=\"b59\"/>" + close);
+    };
+    EXPECT_NO_THROW(parse(ref_inside(40)));
+    Error e = parse_error(ref_inside(41));
+    EXPECT_EQ(e.message(), "nesting deeper than 100 levels");
+    EXPECT_EQ(e.where(), "<string>:63");
+}
+
+TEST(SceneXml, NumbersBeyondTheMagnitudeBoundAreErrors) {
+    const std::string Head = "<scene version=\"3.0.0\">\n<shape type=\"obj\">\n";
+    const std::string Bound = " is out of range: expected a number in [-1e+15, 1e+15]";
+    const std::vector<ErrorCase> cases = {
+        {Head
+             + "<transform name=\"to_world\"><scale value=\"-1e18\"/></transform>"
+               "</shape></scene>",
+         "'-1e18'" + Bound, 3},
+        {Head
+             + "<transform name=\"to_world\">\n<lookat origin=\"1e20,0,0\" "
+               "target=\"0,0,0\"/></transform></shape></scene>",
+         "'1e20'" + Bound, 4},
+        {Head
+             + "<transform name=\"t\"><translate x=\"2e15\"/></transform></shape>"
+               "</scene>",
+         "'2e15'" + Bound, 3},
+        {Head
+             + "<transform name=\"t\"><matrix value=\"1 0 0 0 0 1 0 0 0 0 1 0 0 0 "
+               "-1e300 1\"/></transform></shape></scene>",
+         "'-1e300'" + Bound, 3},
+        {Head + "<point name=\"p\" value=\"0, 1e16, 0\"/></shape></scene>",
+         "'1e16'" + Bound, 3},
+        {Head + "<float name=\"radius\" value=\"1e30\"/></shape></scene>",
+         "'1e30'" + Bound, 3},
+    };
+    for (const ErrorCase& c : cases) {
+        Error e = parse_error(c.text);
+        EXPECT_EQ(e.message(), c.message) << c.text;
+        EXPECT_EQ(e.where(), "<string>:" + std::to_string(c.line)) << c.text;
+    }
+    // The bound itself is accepted.
+    EXPECT_EQ(to_world("<translate x=\"1e15\"/>")(0, 3), 1e15);
+}
+
+TEST(SceneXml, UnexpectedTextShowsItsFirstLineOnly) {
+    Error e =
+        parse_error(scene("<shape type=\"obj\">\n\n  first line\nsecond line\n</shape>"));
+    EXPECT_EQ(e.message(), "unexpected text 'first line...'");
+    EXPECT_EQ(e.where(), "<string>:4");
+    Error longer =
+        parse_error(scene("<shape type=\"obj\">" + std::string(50, 'x') + "</shape>"));
+    EXPECT_EQ(longer.message(), "unexpected text '" + std::string(40, 'x') + "...'");
+}
+
+TEST(SceneXml, ADefineTheSceneDoesNotUseIsAnError) {
+    TempDir dir("scene_xml_unused_define");
+    const std::filesystem::path path = dir.write(
+        "scene.xml", scene("<default name=\"spp\" value=\"4\"/>\n"
+                           "<sampler type=\"independent\"><integer name=\"sample_count\" "
+                           "value=\"$res\"/></sampler>"));
+    // A define that replaces a $name, or overrides a <default> (used or not), is fine.
+    EXPECT_NO_THROW(parse_scene_file(path, {{"res", "8"}, {"spp", "16"}}));
+    Error e = error_of([&] { parse_scene_file(path, {{"res", "8"}, {"nosuch", "3"}}); });
+    EXPECT_EQ(e.message(), "-D nosuch is not used by the scene");
+    EXPECT_EQ(e.where(), path.string());
+}
+
+TEST(SceneXml, AFileThatOpensButCannotBeReadIsAnError) {
+    for (const char* path : {"/proc/self/mem", "/"}) {
+        Error e = error_of([&] { parse_scene_file(path); });
+        EXPECT_EQ(e.message(), "cannot read the scene file") << path;
+        EXPECT_EQ(e.where(), path);
+    }
+}
+
 TEST(SceneXml, PointsAndVectors) {
     ObjectPtr s =
         parse(scene("<emitter type=\"point\"><point name=\"a\" x=\"1\" z=\"3\"/>"

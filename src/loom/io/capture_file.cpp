@@ -24,6 +24,7 @@
 #include <loom/io/image_file.h>
 #include <loom/io/json_read.h>
 #include <loom/io/scene_xml.h>
+#include <loom/io/text_scan.h>
 #include <loom/render/camera.h>
 
 namespace loom::io {
@@ -36,7 +37,7 @@ using nlohmann::ordered_json;
 
 /// Coordinates, sizes and light values beyond this magnitude are out of range: float
 /// arithmetic on them would overflow.
-constexpr double k_max_magnitude = 1e15;
+using detail::k_max_magnitude;
 
 /// Photo names are at most this long.
 constexpr std::size_t k_max_name_length = 64;
@@ -211,12 +212,17 @@ std::size_t array_size(const Node& n, std::size_t lo, std::size_t hi, const char
     return size;
 }
 
-/// The 3 numbers at \p n, each of magnitude at most k_max_magnitude.
+/// The number at \p n, of magnitude at most k_max_magnitude.
+double coordinate(const Node& n) {
+    const double v = number(n);
+    return detail::bounded(v, fmt::format("{:g}", v), n.where());
+}
+
+/// The 3 numbers at \p n, each a coordinate.
 Eigen::Vector3d triple(const Node& n) {
     if (!n.value().is_array() || n.value().size() != 3) n.fail("expected 3 numbers");
     Eigen::Vector3d v;
-    for (std::size_t i = 0; i < 3; ++i)
-        v[Eigen::Index(i)] = number_in(n.element(i), -k_max_magnitude, k_max_magnitude);
+    for (std::size_t i = 0; i < 3; ++i) v[Eigen::Index(i)] = coordinate(n.element(i));
     return v;
 }
 
@@ -259,7 +265,11 @@ void read_straight_thread(const Node& n, inverse::Capture& capture) {
     if (!(t.pitch != 0 && std::abs(t.pitch) < 1e6))
         n["pitch"].fail("expected a non-zero number in (-1e6, 1e6)");
     if (start == end) n["end"].fail("expected a point other than start");
-    capture.thread = inverse::straight_thread_curves(t);
+    try {
+        capture.thread = inverse::straight_thread_curves(t);
+    } catch (const Error& e) {
+        n.fail(e.message());
+    }
     capture.thread_radius = t.thread_radius;
 }
 
@@ -311,7 +321,7 @@ render::CameraDesc read_camera(const Node& n, const render::Image& image) {
     if (!m.value().is_array() || m.value().size() != 16)
         m.fail("expected 16 numbers (row-major)");
     for (std::size_t i = 0; i < 16; ++i)
-        c.to_world(Eigen::Index(i / 4), Eigen::Index(i % 4)) = number(m.element(i));
+        c.to_world(Eigen::Index(i / 4), Eigen::Index(i % 4)) = coordinate(m.element(i));
     if (!is_camera_transform(c.to_world))
         m.fail("expected a last row 0 0 0 1 and an invertible 3x3 part");
     return c;

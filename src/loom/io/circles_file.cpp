@@ -1,23 +1,23 @@
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include <loom/core/error.h>
 #include <loom/io/circles_file.h>
+#include <loom/io/text_scan.h>
 
 namespace loom::io {
 
 sim2d::CrossSection read_circles_file(const std::filesystem::path& path,
                                       std::optional<double> boundary_radius) {
     const std::string file = path.string();
-    std::ifstream in(path);
-    require(bool(in), "cannot open the circles file", file);
+    const std::string text = detail::read_file(path);
+    detail::Lines lines(text);
     sim2d::CrossSection section;
-    std::string line;
-    for (int line_no = 1; std::getline(in, line); ++line_no) {
-        if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    while (const std::optional<std::string_view> next = lines.next()) {
+        const int line_no = lines.number();
+        std::string line(next->substr(0, next->find('#')));
         std::istringstream fields(line);
         std::string first;
         if (!(fields >> first)) continue;  // blank
@@ -29,9 +29,11 @@ sim2d::CrossSection read_circles_file(const std::filesystem::path& path,
         require(ok && std::isfinite(x) && std::isfinite(y) && std::isfinite(r) && r > 0,
                 "expected 'x y r' with finite numbers and r > 0, got '" + line + "'",
                 fmt::format("{}:{}", file, line_no));
+        for (double v : {x, y, r})
+            detail::bounded(v, fmt::format("{:g}", v),
+                            fmt::format("{}:{}", file, line_no));
         section.fibers.push_back({x, y, r});
     }
-    require(in.eof(), "read error", file);
     require(!section.fibers.empty(), "no circles in the file", file);
     double enclosing = 0;
     for (const sim2d::Circle& c : section.fibers)

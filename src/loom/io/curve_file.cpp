@@ -205,6 +205,9 @@ float uniform_radius(const HairHeader& h, std::optional<float> default_radius,
                                 "finite; give a default radius",
                                 h.default_thickness),
                     file);
+    detail::bounded(
+        h.default_thickness,
+        fmt::format("the header's default thickness {:g}", h.default_thickness), file);
     return h.default_thickness / 2;
 }
 
@@ -255,12 +258,15 @@ CurveSet read_hair_file(const std::filesystem::path& path,
                                   load_le<float>(points + 12 * k + 8)};
             if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)))
                 throw Error(fmt::format("point {} is not finite", k), file);
+            for (float c : {p.x, p.y, p.z})
+                detail::bounded(c, fmt::format("point {} coordinate {:g}", k, c), file);
             const float t = thickness ? load_le<float>(thickness + 4 * k) : 0;
             if (thickness && !(std::isfinite(t) && t >= 0))
                 throw Error(fmt::format("the thickness {} of point {} is negative or not "
                                         "finite",
                                         t, k),
                             file);
+            detail::bounded(t, fmt::format("the thickness {:g} of point {}", t, k), file);
             curves.points.push_back(p);
             curves.radii.push_back(thickness ? t / 2 : radius);
         }

@@ -18,8 +18,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <memory>
 #include <new>
 #include <string>
@@ -39,6 +37,7 @@
 #include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
 #include <loom/io/image_file.h>
+#include <loom/io/text_scan.h>
 
 namespace loom::io {
 
@@ -98,11 +97,7 @@ std::string read_bytes(const std::filesystem::path& path, const std::string& whe
     std::error_code ec;
     require(std::filesystem::is_regular_file(path, ec),
             "cannot open the image file (missing or not a regular file)", where);
-    std::ifstream in(path, std::ios::binary);
-    require(in.is_open(), "cannot open the image file", where);
-    std::string bytes{std::istreambuf_iterator<char>(in),
-                      std::istreambuf_iterator<char>()};
-    require(!in.bad(), "cannot read the image file", where);
+    std::string bytes = detail::read_file(path);
     require(!bytes.empty(), "the image file is empty", where);
     return bytes;
 }

@@ -1,19 +1,27 @@
-#include <fstream>
-
 #include <fmt/ranges.h>
 
 #include <loom/io/json_read.h>
+#include <loom/io/text_scan.h>
 
 namespace loom::io {
 
 nlohmann::json read_json_document(const std::filesystem::path& path,
                                   std::initializer_list<std::string> schemas) {
     const std::string where = path.string();
-    std::ifstream in(path);
-    if (!in) throw Error("cannot open the file", where);
+    const std::string text = detail::read_file(path);
+    // The parser reports each value's depth (0 for the document itself): deeper ones
+    // end the parse before anything that walks the document recursively meets them.
+    const nlohmann::json::parser_callback_t limit_depth =
+        [&](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
+            if (depth >= k_max_json_depth)
+                throw Error(
+                    fmt::format("nesting deeper than {} levels", k_max_json_depth),
+                    where);
+            return true;
+        };
     nlohmann::json doc;
     try {
-        doc = nlohmann::json::parse(in);
+        doc = nlohmann::json::parse(text, limit_depth);
     } catch (const nlohmann::json::parse_error& e) {
         throw Error(fmt::format("not valid JSON (byte {})", e.byte), where);
     } catch (const nlohmann::json::out_of_range&) {

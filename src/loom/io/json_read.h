@@ -14,9 +14,14 @@ namespace loom::io {
 // Reading Loom's own JSON documents: every failure is an Error naming the file (and the
 // place inside it), never a JSON library exception.
 
+/// \brief The deepest nesting of arrays and objects that read_json_document accepts
+/// (Loom's documents nest a few levels).
+inline constexpr int k_max_json_depth = 100;
+
 /// \brief The JSON document in \p path, which must be an object whose "schema" field is
 /// one of \p schemas. Throws Error naming the file for an unreadable file, invalid JSON
-/// (including numbers that overflow a double) and any other schema.
+/// (including numbers that overflow a double), arrays and objects nested deeper than
+/// k_max_json_depth ("nesting deeper than 100 levels") and any other schema.
 nlohmann::json read_json_document(const std::filesystem::path& path,
                                   std::initializer_list<std::string> schemas);
 

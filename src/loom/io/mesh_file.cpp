@@ -565,11 +565,15 @@ void read_ply_vertices(PlyBody& body, const PlyElement& element, const std::stri
     for (std::uint64_t i = 0; i < element.count; ++i) {
         read_instance(body, element, i, values, -1, items);
         auto get = [&](int k) {
-            const float f = float(values[std::size_t(k)]);
-            if (!std::isfinite(f))
-                body.fail(fmt::format("vertex {} has a NaN or infinite {}", i,
-                                      element.properties[std::size_t(k)].name));
-            return f;
+            const double v = values[std::size_t(k)];
+            const std::string& name = element.properties[std::size_t(k)].name;
+            if (!std::isfinite(float(v)))
+                body.fail(fmt::format("vertex {} has a NaN or infinite {}", i, name));
+            try {
+                return float(detail::bounded(v, fmt::format("{} = {:g}", name, v), {}));
+            } catch (const Error& e) {
+                body.fail(fmt::format("vertex {}: {}", i, e.message()));
+            }
         };
         const auto [x, y, z] = layout.position;
         mesh.positions.push_back({get(x), get(y), get(z)});

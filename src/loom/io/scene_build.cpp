@@ -23,6 +23,8 @@
 #include <loom/io/scene_properties.h>
 #include <loom/io/scene_sensor.h>
 #include <loom/io/scene_shapes.h>
+#include <loom/render/accel.h>
+#include <loom/render/camera.h>
 
 namespace loom::io::plugins {
 
@@ -38,6 +40,7 @@ public:
 private:
     void add_sensor(const SceneObject& sensor);
     void add_shape(const SceneObject& shape);
+    void push_shape(const SceneObject& shape, render::Shape built);
     void add_patch(const SceneObject& shape);
     void add_fabric_shape(const SceneObject& shape, const SceneObject& bsdf);
     int fabric(const SceneObject& bsdf);
@@ -86,6 +89,13 @@ void SceneBuilder::add_sensor(const SceneObject& sensor) {
             "{}: near_clip and far_clip are ignored (Loom's camera does not clip)",
             sensor.where.str());
     apply_sampler(single_child(sensor, "sampler").get(), m_scene);
+    // The film and the fov are checked already; what the camera rejects now is in its
+    // to_world (an origin out of range, a singular matrix).
+    try {
+        render::Camera{camera};
+    } catch (const Error& e) {
+        throw Error(e.message(), where_of(sensor, "to_world"));
+    }
     sensor.check_all_used();
 }
 
@@ -99,7 +109,15 @@ void SceneBuilder::add_shape(const SceneObject& shape) {
     const RGB emitted =
         area_radiance(shape, std::holds_alternative<TriangleMesh>(geometry));
     shape.check_all_used();
-    m_scene.shapes.push_back(render::Shape{std::move(geometry), material, emitted});
+    push_shape(shape, render::Shape{std::move(geometry), material, emitted});
+}
+
+/// \brief Appends \p built, made from \p shape, once render::check_geometry has found
+/// it traceable (its errors at the shape's to_world: a transform can carry coordinates
+/// that were in range out of range).
+void SceneBuilder::push_shape(const SceneObject& shape, render::Shape built) {
+    render::check_geometry(built.geometry, where_of(shape, "to_world"));
+    m_scene.shapes.push_back(std::move(built));
 }
 
 void SceneBuilder::add_patch(const SceneObject& shape) {
@@ -119,8 +137,8 @@ void SceneBuilder::add_patch(const SceneObject& shape) {
     }
     for (std::size_t role = 0; role < 2; ++role)
         if (!sets[role].points.empty())
-            m_scene.shapes.push_back(
-                render::Shape{std::move(sets[role]), materials[role], RGB(0)});
+            push_shape(shape,
+                       render::Shape{std::move(sets[role]), materials[role], RGB(0)});
 }
 
 /// \brief A shape whose bsdf is a `fabric`: a triangle mesh with UVs, not emitting. Its
@@ -136,9 +154,9 @@ void SceneBuilder::add_fabric_shape(const SceneObject& shape, const SceneObject&
                                    shape.label()));
     const int index = fabric(bsdf);
     shape.check_all_used();
-    m_scene.shapes.push_back(
-        render::Shape{std::move(geometry),
-                      m_scene.fabrics[std::size_t(index)].warp_material, RGB(0), index});
+    push_shape(shape, render::Shape{std::move(geometry),
+                                    m_scene.fabrics[std::size_t(index)].warp_material,
+                                    RGB(0), index});
 }
 
 /// The index of the `fabric` \p bsdf in Scene::fabrics, built once per object (a

@@ -2,11 +2,13 @@
 // (bsplinecurve, linearcurve, hair, and Loom's patch of a loom.patch/1 file).
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -14,6 +16,7 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
 
 #include <loom/core/error.h>
 #include <loom/io/curve_file.h>
@@ -21,6 +24,7 @@
 #include <loom/io/mesh_file.h>
 #include <loom/io/scene_properties.h>
 #include <loom/io/scene_shapes.h>
+#include <loom/io/text_scan.h>
 #include <loom/math/frame.h>
 
 namespace loom::io::plugins {
@@ -51,8 +55,9 @@ void transform_mesh(const SceneObject& obj, const Matrix4& m, TriangleMesh& mesh
 }
 
 /// \brief Per-vertex normals as the angle-weighted mean of the faces' normals (what
-/// Mitsuba computes for a mesh file without normals).
-void add_vertex_normals(TriangleMesh& mesh) {
+/// Mitsuba computes for a mesh file without normals); +z at a vertex of no face with an
+/// area.
+std::vector<Normal3<float>> vertex_normals(const TriangleMesh& mesh) {
     std::vector<Eigen::Vector3d> sum(mesh.positions.size(), Eigen::Vector3d::Zero());
     auto position = [&](std::uint32_t i) {
         const Point3<float>& p = mesh.positions[i];
@@ -69,12 +74,32 @@ void add_vertex_normals(TriangleMesh& mesh) {
             sum[tri[std::size_t(k)]] += angle * n.normalized();
         }
     }
-    mesh.normals.clear();
+    std::vector<Normal3<float>> normals;
     for (const Eigen::Vector3d& s : sum) {
         const Eigen::Vector3d n =
             s.norm() > 0 ? s.normalized() : Eigen::Vector3d::UnitZ();
-        mesh.normals.emplace_back(float(n.x()), float(n.y()), float(n.z()));
+        normals.emplace_back(float(n.x()), float(n.y()), float(n.z()));
     }
+    return normals;
+}
+
+/// \brief Replaces the normals of \p mesh that cannot shade (zero, as `vn 0 0 0` is,
+/// or not finite) by vertex_normals': where the file gives no usable shading normal,
+/// the faces' own stand in, as in pbrt and Mitsuba.
+void replace_degenerate_normals(const SceneObject& s, TriangleMesh& mesh) {
+    auto usable = [](const Normal3<float>& n) {
+        const float length2 = n.x * n.x + n.y * n.y + n.z * n.z;
+        return std::isfinite(length2) && length2 > 0;
+    };
+    const auto bad = std::ranges::count_if(mesh.normals, std::not_fn(usable));
+    if (bad == 0) return;
+    spdlog::warn(
+        "{}: {} vertex normals are zero or not finite; the faces' normals "
+        "replace them",
+        s.where.str(), bad);
+    const std::vector<Normal3<float>> computed = vertex_normals(mesh);
+    for (std::size_t i = 0; i < mesh.normals.size(); ++i)
+        if (!usable(mesh.normals[i])) mesh.normals[i] = computed[i];
 }
 
 /// Reverses every triangle's winding and negates the normals (`flip_normals`).
@@ -91,7 +116,8 @@ TriangleMesh mesh_file_shape(const SceneObject& s) {
     const bool face_normals = s.get_bool("face_normals", false);
     if (face_normals) mesh.normals.clear();
     transform_mesh(s, to_world(s), mesh);
-    if (!face_normals && mesh.normals.empty()) add_vertex_normals(mesh);
+    if (!face_normals && mesh.normals.empty()) mesh.normals = vertex_normals(mesh);
+    replace_degenerate_normals(s, mesh);
     if (s.get_bool("flip_normals", false)) flip_mesh(mesh);
     return mesh;
 }
@@ -202,6 +228,7 @@ CurveSet hair_file_shape(const SceneObject& s) {
 Eigen::Vector3d lattice_vector(const nlohmann::json& lattice, const char* key,
                                const std::string& where) {
     const auto v = field<std::array<double, 3>>(lattice, key, where);
+    for (double c : v) detail::bounded(c, fmt::format("{} {:g}", key, c), where);
     return {v[0], v[1], v[2]};
 }
 
@@ -220,7 +247,11 @@ void read_patch_yarn(const nlohmann::json& yarn, std::size_t i, const std::strin
             field<std::vector<std::array<double, 3>>>(plies[j], "control_points", at)};
         require(ply.radius > 0 && std::isfinite(ply.radius),
                 fmt::format("radius {} must be > 0", ply.radius), at);
+        detail::bounded(ply.radius, fmt::format("radius {:g}", ply.radius), at);
         require(ply.control.size() >= 4, "a ply needs at least 4 control points", at);
+        for (std::size_t k = 0; k < ply.control.size(); ++k)
+            for (double c : ply.control[k])
+                detail::bounded(c, fmt::format("control_points[{}] {:g}", k, c), at);
         out.plies.push_back(std::move(ply));
     }
 }

@@ -5,9 +5,7 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -15,6 +13,7 @@
 
 #include <loom/core/error.h>
 #include <loom/io/scene_xml.h>
+#include <loom/io/text_scan.h>
 #include <loom/render/camera.h>
 
 namespace loom::io {
@@ -174,6 +173,8 @@ void SceneObject::check_all_used() const {
 namespace {
 
 constexpr int k_max_include_depth = 16;
+/// Objects nest at most this deep, counting those a `<ref>` brings in (parse_scene_file).
+constexpr int k_max_object_depth = 100;
 
 constexpr std::array<std::string_view, 9> k_categories = {
     "integrator", "sensor", "film",    "sampler", "rfilter",
@@ -211,13 +212,17 @@ std::vector<std::string_view> tokenize(std::string_view text) {
     return tokens;
 }
 
-/// The contents of the regular file \p path; nullopt when it cannot be read.
-std::optional<std::string> read_text(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in || !std::filesystem::is_regular_file(path)) return std::nullopt;
-    std::ostringstream text;
-    text << in.rdbuf();
-    return std::move(text).str();
+/// The contents of the regular file \p path; throws Error(\p what, \p where) when it
+/// is missing, not a regular file or cannot be read.
+std::string read_text(const std::filesystem::path& path, const std::string& what,
+                      const std::string& where) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw Error(what, where);
+    try {
+        return detail::read_file(path);
+    } catch (const Error&) {
+        throw Error(what, where);
+    }
 }
 
 /// One parsed XML text (scene file, include or string); its nodes live as long as it.
@@ -277,7 +282,11 @@ private:
 };
 
 /// `$name` values: the defines, then the defaults met so far.
-using Params = std::map<std::string, std::string>;
+struct Params {
+    std::map<std::string, std::string> values;
+    /// The names substituted so far (to find defines the scene does not use).
+    mutable std::set<std::string> used;
+};
 
 /// One XML element of a SourceFile, with `$name` substitution and checks of its
 /// attributes.
@@ -295,15 +304,21 @@ public:
         throw Error(what, where().str());
     }
 
-    /// Throws unless the node is an element (not text), naming the text's first line.
+    /// Throws unless the node is an element (not text), naming at most 40 characters of
+    /// the text's first line, at that line.
     void require_element() const {
         if (m_node.type() == pugi::node_element) return;
-        std::string_view value = m_node.value();
-        std::string text(trim(value));
+        const std::string_view value = m_node.value();
+        const std::string_view text = trim(value);
         SourceLocation at = where();
-        at.line += int(std::count(value.begin(), value.begin() + value.find(text), '\n'));
-        if (text.size() > 40) text = text.substr(0, 40) + "...";
-        throw Error(fmt::format("unexpected text '{}'", text), at.str());
+        const std::size_t start =
+            text.empty() ? 0 : std::size_t(text.data() - value.data());
+        at.line += int(std::count(value.begin(), value.begin() + start, '\n'));
+        const std::string_view line = trim(text.substr(0, text.find_first_of("\r\n")));
+        const std::string shown(line.substr(0, 40));
+        throw Error(fmt::format("unexpected text '{}{}'", shown,
+                                shown.size() < text.size() ? "..." : ""),
+                    at.str());
     }
 
     /// Throws unless the element has no children and no text.
@@ -342,12 +357,13 @@ private:
                 continue;
             }
             std::string_view rest = text.substr(i + 1);
-            const Params::value_type* best = nullptr;
-            for (const auto& param : m_params)
+            const decltype(m_params.values)::value_type* best = nullptr;
+            for (const auto& param : m_params.values)
                 if (rest.starts_with(param.first)
                     && (!best || param.first.size() > best->first.size()))
                     best = &param;
             if (!best) fail(fmt::format("undefined parameter '${}'", identifier(rest)));
+            m_params.used.insert(best->first);
             out += best->second;
             i += 1 + best->first.size();
         }
@@ -386,7 +402,7 @@ T parse_whole(const Element& e, std::string_view text, const char* kind) {
 double parse_number(const Element& e, std::string_view text) {
     double value = parse_whole<double>(e, text, "a number");
     if (!std::isfinite(value)) e.fail(fmt::format("'{}' is not a finite number", text));
-    return value;
+    return detail::bounded(value, fmt::format("'{}'", text), e.where().str());
 }
 
 long long parse_integer(const Element& e, std::string_view text) {
@@ -556,7 +572,9 @@ void check_version(const Element& e) {
 class Parser {
 public:
     Parser(const SceneDefines& defines, std::filesystem::path main_dir)
-        : m_params(defines.begin(), defines.end()), m_main_dir(std::move(main_dir)) {
+        : m_params{{defines.begin(), defines.end()}, {}},
+          m_defines(defines),
+          m_main_dir(std::move(main_dir)) {
         for (const auto& define : defines)
             require(!define.first.empty(), "a define needs a name");
     }
@@ -571,6 +589,11 @@ public:
         scene->category = scene->type = "scene";
         scene->where = e.where();
         parse_children(file, e.node(), *scene);
+        for (const auto& define : m_defines)
+            if (!m_params.used.contains(define.first)
+                && !m_declared.contains(define.first))
+                throw Error(fmt::format("-D {} is not used by the scene", define.first),
+                            scene->where.file);
         return scene;
     }
 
@@ -598,15 +621,30 @@ private:
 
     void parse_object(const Element& e, SceneObject& parent) {
         e.allow({"type", "id", "name"});
+        check_depth(e, 1);
         auto object = std::make_shared<SceneObject>();
         object->category = e.tag();
         object->type = e.require("type");
         object->id = e.get("id").value_or("");
         object->name = e.get("name").value_or("");
         object->where = e.where();
+        ++m_depth;
         parse_children(e.file(), e.node(), *object);
+        --m_depth;
+        int height = 0;
+        for (const auto& child : object->children)
+            height = std::max(height, m_height.at(child.get()));
+        m_height[object.get()] = height + 1;
         if (!object->id.empty()) add_id(e, object);
         parent.children.push_back(std::move(object));
+    }
+
+    /// Throws unless an object of \p height levels fits below the current depth: the
+    /// tree stays within k_max_object_depth, so that whatever walks it recursively (the
+    /// parser, the builder, write_scene_xml, the destructors) stays within its stack.
+    void check_depth(const Element& e, int height) const {
+        if (m_depth + height > k_max_object_depth)
+            e.fail(fmt::format("nesting deeper than {} levels", k_max_object_depth));
     }
 
     void add_id(const Element& e, const std::shared_ptr<const SceneObject>& object) {
@@ -625,11 +663,14 @@ private:
             e.fail(fmt::format(
                 "unknown id '{}' (a <ref> must follow the object it names)", id));
         std::shared_ptr<const SceneObject> target = it->second;
+        const int height = m_height.at(target.get());
+        check_depth(e, height);
         if (std::optional<std::string> name = e.get("name");
             name && *name != target->name) {
             auto named = std::make_shared<SceneObject>(*target);
             named->name = *name;
             target = std::move(named);
+            m_height[target.get()] = height;
         }
         parent.children.push_back(std::move(target));
     }
@@ -639,7 +680,8 @@ private:
         e.require_empty();
         std::string name = e.require("name");
         if (name.empty()) e.fail("<default> needs a non-empty name");
-        m_params.emplace(std::move(name), e.require("value"));  // a define wins
+        m_declared.insert(name);
+        m_params.values.emplace(std::move(name), e.require("value"));  // a define wins
     }
 
     void parse_include(const Element& e, SceneObject& parent) {
@@ -651,11 +693,12 @@ private:
             e.fail(
                 fmt::format("includes nested deeper than {} levels (an include cycle?)",
                             k_max_include_depth));
-        std::optional<std::string> text = read_text(path);
-        if (!text)
-            e.fail(fmt::format("cannot read the included file '{}'", path.string()));
-        SourceFile included(path.string(), path.parent_path(), std::move(*text),
-                            e.file().depth() + 1);
+        SourceFile included(
+            path.string(), path.parent_path(),
+            read_text(path,
+                      fmt::format("cannot read the included file '{}'", path.string()),
+                      e.where().str()),
+            e.file().depth() + 1);
         Element root(included, included.root(), m_params);
         if (root.tag() != "scene") return parse_node(included, root.node(), parent);
         root.allow({"version"});
@@ -722,8 +765,15 @@ private:
     }
 
     Params m_params;
+    const SceneDefines& m_defines;
+    /// The names of the `<default>`s met so far.
+    std::set<std::string> m_declared;
     std::filesystem::path m_main_dir;
     std::map<std::string, std::shared_ptr<const SceneObject>> m_ids;
+    /// The number of nested objects the parse is inside (0: the scene's contents).
+    int m_depth = 0;
+    /// Each object's height: 1 plus its children's largest (1 without children).
+    std::map<const SceneObject*, int> m_height;
 };
 
 }  // namespace
@@ -946,9 +996,8 @@ std::string write_scene_xml(const SceneObject& root) {
 
 std::shared_ptr<const SceneObject> parse_scene_file(const std::filesystem::path& path,
                                                     const SceneDefines& defines) {
-    std::optional<std::string> text = read_text(path);
-    if (!text) throw Error("cannot read the scene file", path.string());
-    SourceFile file(path.string(), path.parent_path(), std::move(*text), 0);
+    SourceFile file(path.string(), path.parent_path(),
+                    read_text(path, "cannot read the scene file", path.string()), 0);
     return Parser(defines, path.parent_path()).parse_root(file);
 }
 

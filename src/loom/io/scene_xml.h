@@ -154,12 +154,20 @@ using SceneDefines = std::map<std::string, std::string>;
 ///   part), lookat (see below);
 /// - `<default name value>`, overridden by \p defines; `$name` in any attribute value is
 ///   replaced by the longest define or default name following the `$`, and a `$`
-///   that matches none is an Error. Defaults apply from where they are written on;
+///   that matches none is an Error. Defaults apply from where they are written on. A
+///   define that names no `<default>` and replaces no `$name` anywhere in the scene (a
+///   misspelt `-D`) is an Error ("-D nosuch is not used by the scene", the scene file);
 /// - `<include filename>`, relative to the including file: a `<scene>` root merges its
 ///   contents into the including object, any other root is parsed in place of the
 ///   include. Nesting deeper than 16 (an include cycle) is an Error;
 /// - id= unique in the whole scene, `<ref id [name]>` to an object defined earlier in
 ///   the document (Mitsuba also allows later ones; Loom does not).
+///
+/// Objects nest at most 100 levels deep, counting the levels a `<ref>` brings in with
+/// its object ("nesting deeper than 100 levels" at the tag that would go deeper), so that
+/// the returned tree can be walked recursively. Every number (of a float, rgb, point,
+/// vector or transform) is at most 1e15 in magnitude, the bound on coordinates,
+/// scales and matrix entries of every reader in io.
 ///
 /// `<lookat origin target [up]>` is Mitsuba's Transform4f::look_at: with d =
 /// normalize(target - origin), left = normalize(cross(up, d)) and u = cross(d, left),
@@ -180,8 +188,9 @@ using SceneDefines = std::map<std::string, std::string>;
 /// <foo>"), a tag where it may not be (a property outside an object, a transform
 /// operation outside `<transform>`, anything inside a property), a missing or unexpected
 /// attribute, a value that is not a number ("'abc' is not a number") or not the count
-/// of numbers its tag needs, a duplicate id or property name, an unknown ref, an
-/// unreadable file, and a root that is not `<scene>`.
+/// of numbers its tag needs, a number beyond 1e15 in magnitude, a duplicate id or
+/// property name, an unknown ref, nesting deeper than 100 levels, a define the scene
+/// does not use, an unreadable file, and a root that is not `<scene>`.
 std::shared_ptr<const SceneObject> parse_scene_file(const std::filesystem::path& path,
                                                     const SceneDefines& defines = {});
 

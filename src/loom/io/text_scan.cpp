@@ -14,7 +14,25 @@ namespace loom::io::detail {
 std::string read_file(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error("cannot open the file", path.string());
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    // libstdc++'s filebuf throws from a failed read(2) whatever the stream's exception
+    // mask; both that and a stream gone bad are one Error.
+    std::string bytes;
+    try {
+        bytes.assign(std::istreambuf_iterator<char>(in),
+                     std::istreambuf_iterator<char>());
+    } catch (const std::ios_base::failure&) {
+        in.setstate(std::ios::badbit);
+    }
+    if (in.bad()) throw Error("cannot read the file", path.string());
+    return bytes;
+}
+
+double bounded(double v, std::string_view what, const std::string& where) {
+    if (!(std::abs(v) <= k_max_magnitude))
+        throw Error(fmt::format("{} is out of range: expected a number in [-{:g}, {:g}]",
+                                what, k_max_magnitude, k_max_magnitude),
+                    where);
+    return v;
 }
 
 void fail_at(const std::string& file, int line, const std::string& what) {
@@ -49,7 +67,7 @@ float finite_float(std::string_view word, const std::string& file, int line) {
     const float f = float(*v);
     if (!std::isfinite(f))
         fail_at(file, line, fmt::format("{} is not a finite float", word));
-    return f;
+    return float(bounded(*v, word, fmt::format("{}:{}", file, line)));
 }
 
 std::string lower(std::string s) {

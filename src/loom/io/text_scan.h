@@ -13,11 +13,25 @@
 #include <system_error>
 #include <vector>
 
+#include <loom/render/accel.h>
+
 namespace loom::io::detail {
 
+/// \brief The largest magnitude of a coordinate, scale, translation, matrix entry or
+/// radius that the readers of io accept (docs/capture.md's +-1e15), the same as the
+/// renderer's bound on world coordinates (render::k_max_coordinate): beyond it, float
+/// arithmetic on a scene overflows or is left without precision.
+inline constexpr double k_max_magnitude = render::k_max_coordinate;
+
 /// \brief The whole of \p path, read as bytes; throws Error("cannot open the file",
-/// path) when it cannot be opened.
+/// path) when it cannot be opened and Error("cannot read the file", path) when reading
+/// fails (a directory, a device or a /proc file that refuses to be read).
 std::string read_file(const std::filesystem::path& path);
+
+/// \brief \p v, which is \p what (a field, a value as written); throws Error("<what> is
+/// out of range: expected a number in [-1e+15, 1e+15]", \p where) when |v| >
+/// k_max_magnitude or v is NaN.
+double bounded(double v, std::string_view what, const std::string& where);
 
 /// \brief Throws Error(\p what) at "<file>:<line>".
 [[noreturn]] void fail_at(const std::string& file, int line, const std::string& what);
@@ -62,9 +76,9 @@ std::optional<T> to_number(std::string_view word) {
     return value;
 }
 
-/// \brief \p word (as to_number reads it) as a finite float; throws Error at
-/// "<file>:<line>" ("expected a number, found '<word>'" or "<word> is not a finite
-/// float") otherwise.
+/// \brief \p word (as to_number reads it) as a finite float within k_max_magnitude;
+/// throws Error at "<file>:<line>" ("expected a number, found '<word>'", "<word> is not
+/// a finite float" or bounded's message) otherwise.
 float finite_float(std::string_view word, const std::string& file, int line);
 
 /// \brief \p s in lower case (ASCII).

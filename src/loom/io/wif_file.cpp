@@ -2,7 +2,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
@@ -39,14 +38,12 @@ std::string upper(std::string s) {
 class WifReader {
 public:
     explicit WifReader(const std::filesystem::path& path) : m_file(path.string()) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw Error("cannot open the file", m_file);
-        std::string text, section;
-        int line = 0;
-        while (std::getline(in, text)) {
-            ++line;
-            if (!text.empty() && text.back() == '\r') text.pop_back();
-            std::string t = trim(text);
+        const std::string bytes = detail::read_file(path);
+        detail::Lines lines(bytes);
+        std::string section;
+        while (const std::optional<std::string_view> text = lines.next()) {
+            const int line = lines.number();
+            std::string t = trim(std::string(*text));
             if (t.empty() || t[0] == ';') continue;
             if (t.front() == '[') {
                 if (t.back() != ']') fail(line, "a section header must end with ']'");
