@@ -86,3 +86,13 @@ loom_test_suite(fit_tests LABEL fast
     SOURCES fit/adam_test.cpp fit/azimuthal_curve_test.cpp fit/fitter_test.cpp
             fit/levenberg_marquardt_test.cpp fit/models_test.cpp fit/parameters_test.cpp
     LIBS loom_fit loom_sim2d)
+
+# The commands of README.md and docs/*.md (their ```sh blocks), run in a scratch directory
+# with small counts (tests/docs/run_doc_commands.py); the full `loom predict` runs in "slow".
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(doc_commands ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_commands.py ${PROJECT_SOURCE_DIR}
+    ${PROJECT_BINARY_DIR})
+add_test(NAME DocCommands COMMAND Python3::Interpreter ${doc_commands})
+set_tests_properties(DocCommands PROPERTIES LABELS fast TIMEOUT 600)
+add_test(NAME DocCommandsSlow COMMAND Python3::Interpreter ${doc_commands} --slow)
+set_tests_properties(DocCommandsSlow PROPERTIES LABELS slow TIMEOUT 1800)
