@@ -1,9 +1,11 @@
 <!-- Woven cloth wrapped around a cylinder (two-scale rendering, docs/render.md): a patch
      from `loom weave` instanced over the cylinder's UVs, thread BCSDF yarns, a square
      area light to the left of the camera and a dim sky. The defaults render a plain weave
-     in undyed thread:
-       loom weave --pattern plain --out plain.json
-       loom render scenes/fabric_cylinder.xml -D patch=plain.json --out cloth.exr
+     in undyed thread (scenes/plain_patch.json). Relative file names in a scene, those
+     given with -D among them, resolve against the scene's folder (scenes/), not the
+     current one, so a patch of your own is given by its absolute path:
+       build/loom weave --pattern plain --out plain.json
+       build/loom render scenes/fabric_cylinder.xml -D patch=$PWD/plain.json --out cloth.exr
      patch_u / patch_v: the UV extent of one patch, its lattice (a along the weft, b
      along the warp, in mm) over the circumference 2 pi 30 mm and the height 80 mm: the
      defaults fit `loom weave`'s 2 mm plain repeat;

@@ -1,5 +1,5 @@
 <!-- A ball of 1,024 brown fibers (Chiang's hair model) under a uniform white sky.
-     loom render scenes/hairball.xml -D spp=64 --out hairball.exr
+     build/loom render scenes/hairball.xml -D spp=64 --out hairball.exr
      The curves: build/bench/render_hairball --write-curves scenes/hairball.txt --curves 1024 -->
 <scene version="3.0.0">
     <default name="spp" value="32"/>

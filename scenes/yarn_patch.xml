@@ -1,6 +1,7 @@
-<!-- A 2/1 twill (loom weave --pattern twill:2/1 --ends 6 --picks 6 --out twill_patch.json),
+<!-- A 2/1 twill (build/loom weave --pattern twill:2/1 --ends 6 --picks 6 --out twill_patch.json),
      tiled 4 x 4 (24 mm square), red warp and blue weft fibers, under a square area light
-     and a dim sky, over a dark floor.   loom render scenes/yarn_patch.xml --out patch.exr -->
+     and a dim sky, over a dark floor.
+       build/loom render scenes/yarn_patch.xml --out yarn_patch.exr -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <default name="res" value="320"/>
