@@ -68,5 +68,26 @@ TEST_P(ThinFiberSpawn, RaysLeavingAFiberNeverHitItAgain) {
 
 INSTANTIATE_TEST_SUITE_P(Radius, ThinFiberSpawn, testing::Values(0.001f, 0.01f, 0.1f));
 
+// Vertex normals that point apart (here +z and -z) cancel where they interpolate to zero;
+// the face normal shades there, never a NaN frame.
+TEST(TriangleShading, CancellingVertexNormalsFallBackToTheFaceNormal) {
+    Scene s;
+    TriangleMesh mesh;
+    mesh.positions = {{-1, -1, 0}, {3, -1, 0}, {-1, 3, 0}};
+    mesh.normals = {{0, 0, 1}, {0, 0, -1}, {0, 0, 1}};
+    mesh.triangles = {{0, 1, 2}};
+    s.materials.push_back(Diffuse{});
+    s.shapes.push_back({mesh, 0, RGB(0)});
+    const Accel accel(s);
+    // Barycentrics (b1, b2) = (0.5, 0.25): the normals sum to zero there.
+    const Point3f o(1, 0, 1);
+    const Vec3f d(0, 0, -1);
+    const std::optional<Hit> hit = accel.intersect(o, d, 0, 10);
+    ASSERT_TRUE(hit);
+    const HitPoint v = make_hit_point(s, accel, *hit, o, d);
+    EXPECT_NEAR(std::abs(v.shading.frame.z.z), 1, 1e-6);
+    EXPECT_TRUE(std::isfinite(v.shading.frame.x.x) && std::isfinite(v.shading.frame.y.y));
+}
+
 }  // namespace
 }  // namespace loom::render

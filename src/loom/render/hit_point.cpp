@@ -16,7 +16,11 @@ Vec3f shading_normal(const TriangleMesh& mesh, const Hit& hit, const Vec3f& face
         const auto& q = mesh.normals[tri[std::size_t(k)]];
         return Vec3f(q.x, q.y, q.z);
     };
-    return normalize(normal(0) * b0 + normal(1) * b1 + normal(2) * b2);
+    // Vertex normals that point apart can cancel inside the triangle; there, as where
+    // the mesh gave none, the face's normal shades (pbrt-v4 does the same).
+    const Vec3f n = normal(0) * b0 + normal(1) * b1 + normal(2) * b2;
+    const float n2 = length_squared(n);
+    return n2 > 1e-12f && std::isfinite(n2) ? n / std::sqrt(n2) : face;
 }
 
 }  // namespace
