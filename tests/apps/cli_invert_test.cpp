@@ -13,6 +13,7 @@
 
 namespace {
 
+using loom::test::CliRun;
 using loom::test::expect_one_line_error;
 using loom::test::run_loom;
 
@@ -60,9 +61,10 @@ TEST_F(InvertCli, BadCapturesGiveOneLine) {
     expect_one_line_error(run_loom("invert " + k_capture + " --refinements 5000 -q"),
                           "refinements");
     std::ofstream(dir / "file") << "";  // --out under a file: refused before inverting
-    expect_one_line_error(run_loom("invert " + k_capture + " -q --out "
-                                   + (dir / "file" / "t.json").string()),
-                          "--out");
+    const CliRun under_file = run_loom("invert " + k_capture + " -q --out "
+                                       + (dir / "file" / "t.json").string());
+    expect_one_line_error(under_file, "cannot make the directory: Not a directory");
+    expect_one_line_error(under_file, "(" + (dir / "file").string() + ")");
 }
 
 // The reference yarns of `loom predict` are checked before the (minutes long) inversion.
