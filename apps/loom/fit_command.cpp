@@ -109,6 +109,7 @@ void run(FitArgs& a) {
                             n_fits),
                 "--thread-out");
     }
+    fit::check_groups(groups, options);
     spdlog::info("fitting the {} model to {} target{} of {} ({} fit{}, {})",
                  fit::model_name(options.model), n_fits, n_fits == 1 ? "" : "s", a.target,
                  n_fits, n_fits == 1 ? "" : "s",

@@ -44,6 +44,20 @@ TargetSummary summarise(const FitTarget& t, size_t bins, double sigma_a_guess) {
     return s;
 }
 
+/// The bins of a target row (phi) and the theta rows, as the first target has them: every
+/// target must match them.
+struct TargetGrid {
+    size_t bins = 0;
+    int theta_bins = 0;
+};
+
+TargetGrid target_grid(const std::vector<TargetGroup>& groups) {
+    if (groups.empty() || groups.front().angles.empty()) return {};
+    const FitTarget& first = groups.front().angles.front();
+    return {first.intensity.size() / size_t(std::max(1, first.theta_bins)),
+            first.theta_bins};
+}
+
 void check_target(const FitTarget& t, size_t bins, int theta_bins) {
     require(t.theta_bins == theta_bins,
             "targets mix sim2d and sim3d distributions (or theta bin counts)", "fit");
@@ -112,9 +126,7 @@ AngleFit evaluate(const AzimuthalModel& model, int angle, const FitTarget& targe
 
 }  // namespace
 
-std::vector<FitResult> fit_groups(const std::vector<TargetGroup>& groups,
-                                  const FitOptions& options,
-                                  const std::atomic<bool>* stop) {
+void check_groups(const std::vector<TargetGroup>& groups, const FitOptions& options) {
     require(!groups.empty(), "nothing to fit: no targets", "fit");
     require(options.restarts >= 1 && options.restarts <= 1000,
             fmt::format("restarts = {} is outside [1, 1000]", options.restarts), "fit");
@@ -122,16 +134,21 @@ std::vector<FitResult> fit_groups(const std::vector<TargetGroup>& groups,
         options.adam.max_iterations >= 1 && options.adam.max_iterations <= 10000000,
         fmt::format("iterations = {} is outside [1, 1e7]", options.adam.max_iterations),
         "fit");
+    const TargetGrid grid = target_grid(groups);
+    for (const TargetGroup& group : groups) {
+        require(!group.angles.empty(), "a target group has no angles", "fit");
+        for (const FitTarget& t : group.angles)
+            check_target(t, grid.bins, grid.theta_bins);
+    }
+}
 
+std::vector<FitResult> fit_groups(const std::vector<TargetGroup>& groups,
+                                  const FitOptions& options,
+                                  const std::atomic<bool>* stop) {
+    check_groups(groups, options);
+    const auto [bins, theta_bins] = target_grid(groups);
     std::vector<Job> jobs;
-    const FitTarget* first =
-        groups.front().angles.empty() ? nullptr : &groups.front().angles.front();
-    const int theta_bins = first ? first->theta_bins : 0;
-    const size_t bins =
-        first ? first->intensity.size() / size_t(std::max(1, theta_bins)) : 0;
     for (size_t g = 0; g < groups.size(); ++g) {
-        require(!groups[g].angles.empty(), "a target group has no angles", "fit");
-        for (const FitTarget& t : groups[g].angles) check_target(t, bins, theta_bins);
         if (options.joint) {
             Job job{int(g), {}};
             for (const FitTarget& t : groups[g].angles) job.targets.push_back(&t);

@@ -66,6 +66,12 @@ struct FitResult {
 /// The largest parameter count a model may have (the width of the dual numbers).
 inline constexpr int MaxParameters = 16;
 
+/// \brief Throws Error unless fit_groups can fit \p groups with \p options: targets
+/// present, all on one grid of bins, finite, non-negative, not all zero, and with a
+/// squared norm that a double holds; restarts and iterations in range. fit_groups checks
+/// this first; callers may check before they announce the work.
+void check_groups(const std::vector<TargetGroup>& groups, const FitOptions& options);
+
 /// \brief Fits the model of \p options to every group (joint) or every target (per
 /// angle) of \p groups with Adam on the loss (over the phi bins, or the (theta_o, phi)
 /// bins of sim3d targets, which all targets must then share)
