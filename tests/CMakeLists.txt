@@ -63,9 +63,9 @@ loom_test_suite(inverse_tests LABEL fast
 
 loom_test_suite(io_tests LABEL fast
     SOURCES io/capture_file_test.cpp io/circles_file_test.cpp io/curve_file_test.cpp
-            io/fit_json_test.cpp io/image_file_test.cpp io/mesh_file_test.cpp
-            io/scene_build_test.cpp io/scene_xml_test.cpp io/sim2d_json_test.cpp
-            io/sim2d_read_test.cpp io/wif_file_test.cpp
+            io/fit_json_test.cpp io/fuzz_regression_test.cpp io/image_file_test.cpp
+            io/mesh_file_test.cpp io/scene_build_test.cpp io/scene_xml_test.cpp
+            io/sim2d_json_test.cpp io/sim2d_read_test.cpp io/wif_file_test.cpp
     LIBS loom_io OpenEXR::OpenEXR)
 target_compile_definitions(io_tests PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -17,6 +17,7 @@ add_library(loom_io STATIC
     scene_shapes.cpp  scene_shapes.h
     scene_xml.cpp     scene_xml.h
     sim2d_json.cpp    sim2d_json.h
+    stb_input.cpp     stb_input.h
     text_scan.cpp     text_scan.h
     wif_file.cpp      wif_file.h
 )

@@ -37,6 +37,7 @@
 #include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
 #include <loom/io/image_file.h>
+#include <loom/io/stb_input.h>
 #include <loom/io/text_scan.h>
 
 namespace loom::io {
@@ -265,6 +266,7 @@ render::Image image_from_samples(const Sample* samples, int width, int height,
 render::Image read_stb(const std::string& bytes, const char* kind,
                        const std::string& where) {
     require(bytes.size() <= std::size_t(INT_MAX), "the image file is too large", where);
+    detail::check_stb_input(bytes, where);  // what stb 2.27 mishandles
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     const int size = int(bytes.size());
     int width = 0, height = 0, channels = 0;

@@ -1,0 +1,119 @@
+// The inputs that a fuzz target of fuzz/ once failed on (a crash, a leak, a sanitizer
+// report), kept in tests/io/fuzz_regressions/<target>/: each is fed to the reader its
+// target calls, as the target does, and must now be read or rejected with a loom::Error
+// whose message says why (docs/fuzzing.md).
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <loom/core/error.h>
+#include <loom/io/image_file.h>
+
+#include "support/temp_dir.h"
+
+namespace loom::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Reads the input at a path (with the extension its target gives it); throws what the
+/// reader throws.
+using Reader = std::function<void(const fs::path&)>;
+
+struct TargetReader {
+    std::string extension;
+    Reader read;
+};
+
+/// The fuzz targets that have regression inputs, by directory name.
+const std::map<std::string, TargetReader>& readers() {
+    static const std::map<std::string, TargetReader> r = {
+        // fuzz_png_jpeg reads its input as .png, then as .jpg: stb decodes by content.
+        {"png_jpeg", {".jpg", [](const fs::path& p) { (void)read_image(p); }}},
+    };
+    return r;
+}
+
+std::string file_bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// tests/io/fuzz_regressions/<target>/<file> for every file, sorted.
+std::vector<fs::path> regression_inputs() {
+    std::vector<fs::path> files;
+    const fs::path root = fs::path(LOOM_SOURCE_DIR) / "tests/io/fuzz_regressions";
+    for (const auto& dir : fs::directory_iterator(root))
+        if (dir.is_directory())
+            for (const auto& f : fs::directory_iterator(dir.path()))
+                if (f.is_regular_file()) files.push_back(f.path());
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+TEST(FuzzRegressions, EveryInputReadsOrThrowsError) {
+    test::TempDir dir("fuzz_regressions");
+    const std::vector<fs::path> inputs = regression_inputs();
+    ASSERT_FALSE(inputs.empty());
+    for (const fs::path& input : inputs) {
+        const std::string target = input.parent_path().filename().string();
+        SCOPED_TRACE(input.string());
+        const auto it = readers().find(target);
+        ASSERT_NE(it, readers().end()) << "no reader for the fuzz target " << target;
+        const fs::path copy =
+            dir.write("input" + it->second.extension, file_bytes(input));
+        try {
+            it->second.read(copy);
+        } catch (const Error& e) {
+            EXPECT_FALSE(e.message().empty());
+        }
+    }
+}
+
+/// The message of the Error that read_image throws for \p input read as \p name ("" if
+/// it reads).
+std::string read_image_error(const fs::path& input, const std::string& name) {
+    test::TempDir dir("fuzz_regression_image");
+    const fs::path copy = dir.write(name, file_bytes(input));
+    try {
+        (void)read_image(copy);
+    } catch (const Error& e) {
+        EXPECT_EQ(e.where(), copy.string());
+        return e.message();
+    }
+    return "";
+}
+
+const fs::path k_png_jpeg =
+    fs::path(LOOM_SOURCE_DIR) / "tests/io/fuzz_regressions/png_jpeg";
+
+// fuzz_png_jpeg's first find: a DHT segment listing 433 codes, which stb_image 2.27
+// writes past its 257 code lengths (UBSan: index 257 out of bounds).
+TEST(FuzzRegressions, JpegHuffmanTableWithTooManyCodes) {
+    for (const char* name : {"input.jpg", "input.png"})
+        EXPECT_NE(read_image_error(k_png_jpeg / "dht_433_codes.jpg", name)
+                      .find("a Huffman table at byte 385 lists 433 codes"),
+                  std::string::npos)
+            << name;
+}
+
+// Its second: a 117-byte PNG whose second IDAT chunk declares 1.7 GB, for which stb
+// grows its buffer to 2 GiB before it finds the data missing.
+TEST(FuzzRegressions, PngChunkLongerThanTheFile) {
+    EXPECT_NE(read_image_error(k_png_jpeg / "idat_length_past_end.png", "input.png")
+                  .find("chunk 'IDAT' at byte 81 declares 1736441904 bytes"),
+              std::string::npos);
+}
+
+}  // namespace
+}  // namespace loom::io
