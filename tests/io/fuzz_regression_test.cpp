@@ -37,6 +37,7 @@ struct TargetReader {
 const std::map<std::string, TargetReader>& readers() {
     static const std::map<std::string, TargetReader> r = {
         // fuzz_png_jpeg reads its input as .png, then as .jpg: stb decodes by content.
+        {"exr", {".exr", [](const fs::path& p) { (void)read_image(p); }}},
         {"png_jpeg", {".jpg", [](const fs::path& p) { (void)read_image(p); }}},
     };
     return r;
@@ -112,6 +113,18 @@ TEST(FuzzRegressions, JpegHuffmanTableWithTooManyCodes) {
 TEST(FuzzRegressions, PngChunkLongerThanTheFile) {
     EXPECT_NE(read_image_error(k_png_jpeg / "idat_length_past_end.png", "input.png")
                   .find("chunk 'IDAT' at byte 81 declares 1736441904 bytes"),
+              std::string::npos);
+}
+
+// fuzz_exr's find: a header attribute that declares more bytes than the file holds, for
+// which OpenEXR 3.1 allocated and cleared the declared size (4 s for 350 bytes under
+// ASan).
+TEST(FuzzRegressions, ExrAttributeLongerThanTheFile) {
+    const fs::path input = fs::path(LOOM_SOURCE_DIR)
+                           / "tests/io/fuzz_regressions/exr/attribute_size_past_end.exr";
+    EXPECT_NE(read_image_error(input, "input.exr")
+                  .find("cannot read the image: corrupt or truncated EXR file (attribute "
+                        "at byte"),
               std::string::npos);
 }
 

@@ -3,6 +3,7 @@ add_library(loom_io STATIC
     capture_file.cpp  capture_file.h
     circles_file.cpp  circles_file.h
     curve_file.cpp    curve_file.h
+    exr_input.cpp     exr_input.h
     fit_json.cpp      fit_json.h
     image_file.cpp    image_file.h
     json_read.cpp     json_read.h

@@ -36,6 +36,7 @@
 
 #include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
+#include <loom/io/exr_input.h>
 #include <loom/io/image_file.h>
 #include <loom/io/stb_input.h>
 #include <loom/io/text_scan.h>
@@ -176,6 +177,7 @@ std::vector<const char*> exr_channels(const Imf::ChannelList& channels,
 }
 
 render::Image read_exr(const std::string& bytes, const std::string& where) {
+    detail::check_exr_input(bytes, where);  // what OpenEXR 3.1 allocates blindly
     MemoryIStream stream(bytes, where);
     Imf::InputFile file(stream);
     const Imath::Box2i display = file.header().displayWindow();
