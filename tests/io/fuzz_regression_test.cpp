@@ -16,6 +16,7 @@
 
 #include <loom/core/error.h>
 #include <loom/io/image_file.h>
+#include <loom/io/wif_file.h>
 
 #include "support/temp_dir.h"
 
@@ -39,6 +40,7 @@ const std::map<std::string, TargetReader>& readers() {
         // fuzz_png_jpeg reads its input as .png, then as .jpg: stb decodes by content.
         {"exr", {".exr", [](const fs::path& p) { (void)read_image(p); }}},
         {"png_jpeg", {".jpg", [](const fs::path& p) { (void)read_image(p); }}},
+        {"wif", {".wif", [](const fs::path& p) { (void)read_wif_file(p); }}},
     };
     return r;
 }
@@ -126,6 +128,23 @@ TEST(FuzzRegressions, ExrAttributeLongerThanTheFile) {
                   .find("cannot read the image: corrupt or truncated EXR file (attribute "
                         "at byte"),
               std::string::npos);
+}
+
+// fuzz_wif's find: a [TREADLING] key of 67 digits, cast from double to int (UBSan:
+// outside the range of representable values).
+TEST(FuzzRegressions, WifKeyTooLargeForAnInt) {
+    test::TempDir dir("fuzz_regression_wif");
+    const fs::path copy = dir.write(
+        "input.wif", file_bytes(fs::path(LOOM_SOURCE_DIR)
+                                / "tests/io/fuzz_regressions/wif/key_of_67_digits.wif"));
+    try {
+        (void)read_wif_file(copy);
+        ADD_FAILURE() << "read " << copy;
+    } catch (const Error& e) {
+        EXPECT_NE(e.message().find("is not a thread number"), std::string::npos)
+            << e.what();
+        EXPECT_EQ(e.where(), copy.string() + ":25");
+    }
 }
 
 }  // namespace

@@ -213,7 +213,8 @@ private:
         double v = 0;
         const char* end = k.value.data() + k.value.size();
         auto [ptr, ec] = std::from_chars(k.value.data(), end, v);
-        if (ec != std::errc() || ptr != end || v != std::floor(v))
+        // Bounded, as integer() is, before the cast (fuzz_wif: a 67-digit key was UB).
+        if (ec != std::errc() || ptr != end || v != std::floor(v) || std::abs(v) > 1e7)
             fail(e.line, fmt::format("'{}' is not a thread number", e.key));
         return int(v);
     }
