@@ -25,6 +25,13 @@ std::optional<T> parse_decimal(const std::string& text) {
     return value;
 }
 
+/// How --help shows an integer range: "[1, 512]", or ">= 1" up to the type's limit.
+std::string range_description(std::int64_t min, std::int64_t max) {
+    if (max == k_int_max || max == std::numeric_limits<std::int64_t>::max())
+        return fmt::format(">= {}", min);
+    return fmt::format("[{}, {}]", min, max);
+}
+
 }  // namespace
 
 std::vector<double> parse_list(const std::string& text, const std::string& flag) {
@@ -75,7 +82,7 @@ CLI::Validator finite_number() {
                 return fmt::format("'{}' is not a finite number", text);
             return {};
         },
-        "NUMBER", "finite number");
+        "FINITE", "finite number");
 }
 
 CLI::Validator integer_in(std::int64_t min, std::int64_t max) {
@@ -86,7 +93,7 @@ CLI::Validator integer_in(std::int64_t min, std::int64_t max) {
                 return fmt::format("'{}' is not an integer in [{}, {}]", text, min, max);
             return {};
         },
-        fmt::format("INT in [{} - {}]", min, max), "integer in range");
+        range_description(min, max), "integer in range");
 }
 
 CLI::Validator seed_value() {
