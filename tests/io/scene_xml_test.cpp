@@ -1,5 +1,5 @@
-// parse_scene_file / parse_scene_string on hand-written Mitsuba 3 scenes: the scene of
-// shared/reference/formats.md sec. 1c, lookat and transform composition against hand
+// parse_scene_file / parse_scene_string on hand-written Mitsuba 3 scenes: a scene of
+// every supported plugin, lookat and transform composition against hand
 // computations, defaults and $substitution, includes, refs, the typed getters and the
 // unused-property check, and errors that carry the right file:line; write_scene_xml by
 // round trips (parse, write, parse gives the same tree, bit for bit).

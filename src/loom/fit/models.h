@@ -23,9 +23,9 @@ enum class ModelKind {
     /// Our reconstruction of the ply-level model of Zhu et al. 2023: a single fiber's R
     /// (uniform in azimuth), TT and TRT (one logistic roughness), plus a backscatter lobe
     /// uniform over the back half-plane whose energy is the dual-scattering aggregate
-    /// A_b(a_f, a_b) of the fiber's forward and backward albedos (model-spec 3.1), times
-    /// a
-    /// free density factor d_b. Free: sigma_a, beta, d_b.
+    /// A_b(a_f, a_b) of the fiber's forward and backward albedos (Zinke et al. 2008,
+    /// "Dual Scattering Approximation for Fast Multiple Scattering in Hair"),
+    /// times a free density factor d_b. Free: sigma_a, beta, d_b.
     ZhuLike,
     /// The supplement's ablation of Zhu et al.: the same fiber lobes, the backscatter
     /// lobe
@@ -247,7 +247,7 @@ std::vector<T> AzimuthalModel::zhu_curve(std::span<const T> x,
         forward += out[j] * T(1 - share);
     }
     if (m_kind == ModelKind::ZhuLike) {
-        // Dual-scattering backscatter energy (Zinke et al. 2008; model-spec 3.1).
+        // Dual-scattering backscatter energy (Zinke et al. 2008).
         T af = value_of(forward) < 0.999 ? forward : T(0.999);
         T q = T(1) - sqr(af);
         T ab = back * sqr(af) / q + back * sqr(back) * sqr(af) / (q * q * q);

@@ -21,7 +21,7 @@ nlohmann::ordered_json patch_to_json(const yarn::Patch& patch,
                                      const nlohmann::ordered_json& params);
 
 /// \brief Every ply as a Mitsuba 3 `bsplinecurve` text: one control point `x y z radius`
-/// per line, an empty line after each curve (shared/reference/formats.md).
+/// per line, an empty line after each curve (Mitsuba 3's curve file format).
 std::string mitsuba_curves(const std::vector<yarn::PliedYarn>& plies);
 
 /// \brief A preview mesh (Wavefront OBJ): each yarn's centerline as an elliptical tube of

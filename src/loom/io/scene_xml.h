@@ -16,8 +16,8 @@
 
 namespace loom::io {
 
-// The parsing half of the scene loader: Mitsuba 3 scene XML (the subset of
-// shared/reference/formats.md sec. 1c) to an intermediate representation that the build
+// The parsing half of the scene loader: Mitsuba 3 scene XML (the subset docs/scenes.md
+// lists) to an intermediate representation that the build
 // step turns into a render scene. Nothing here knows which plugin types exist; it checks
 // the tags, attributes and values, and keeps the file and line of every object and
 // property for the build step's messages.

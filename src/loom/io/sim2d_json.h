@@ -9,7 +9,7 @@
 
 namespace loom::io {
 
-/// \brief The `loom.sim2d/1` document of a run (DESIGN.md; docs/formats.md): the schema,
+/// \brief The `loom.sim2d/1` document of a run (docs/conventions.md): the schema,
 /// every parameter, the bin count, whether the run completed, and one result per
 /// (fiber radius, theta_i, sigma_a).
 ///

@@ -14,11 +14,11 @@ struct WifDocument {
     std::vector<std::string> warnings;  ///< "file:line: ..." for each quirk accepted
 };
 
-/// \brief Reads a Weaving Information File (WIF 1.0-1.2, shared/reference/formats.md
-/// sec. 1a) into a drawdown: warp end i is over pick j when a shaft it is threaded on is
-/// raised for the pick, from [TIEUP] + [TREADLING] or directly from [LIFTPLAN] (preferred
-/// if both are present); a sinking shed ([WEAVING] Rising Shed=false) lists lowered
-/// shafts.
+/// \brief Reads a Weaving Information File (WIF 1.0-1.2, the 1997 specification; see
+/// docs/weave.md) into a drawdown: warp end i is over pick j when a shaft it is threaded
+/// on is raised for the pick, from [TIEUP] + [TREADLING] or directly from [LIFTPLAN]
+/// (preferred if both are present); a sinking shed ([WEAVING] Rising Shed=false) lists
+/// lowered shafts.
 ///
 /// Like weaving software it accepts, with a warning: 0-based indices, CRLF line ends,
 /// unknown and PRIVATE sections, colour indices missing from the table (white), tie-ups

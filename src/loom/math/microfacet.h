@@ -11,7 +11,7 @@ namespace loom {
 /// \p alpha, in a local frame whose z axis is the macro normal: its normal distribution
 /// D, Smith's masking G1, and sampling of the normals visible from a direction with
 /// spherical caps (Dupuy & Benyoub 2023, "Sampling Visible GGX Normals with Spherical
-/// Caps", CGF 42(8); model-spec sec. 6), whose density is Heitz's visible-normal pdf
+/// Caps", CGF 42(8)), whose density is Heitz's visible-normal pdf
 /// D_wi(m) = G1(wi) max(0, wi . m) D(m) / wi.z.
 template <typename T>
 class GgxDistribution {

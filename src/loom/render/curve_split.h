@@ -17,8 +17,8 @@ CubicControls bezier_to_bspline(const CubicControls& bezier);
 
 /// \brief How many pieces a B-spline segment is split into for Embree: long curved
 /// segments get bounding boxes far larger than the fiber, and every ray tests many of
-/// them (shared/reference/perf-notes.md: 8 pieces made a hair ball 5x faster). One piece
-/// per 16 radii of control-polygon length, at most 8.
+/// them (bench/BENCHMARKS.md: splitting made the hair ball 2.9x faster). One
+/// piece per 16 radii of control-polygon length, at most 8.
 int split_count(const CubicControls& p);
 
 }  // namespace loom::render

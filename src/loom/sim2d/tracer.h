@@ -6,7 +6,8 @@
 namespace loom::sim2d {
 
 /// \brief The optics of one 2D trace: fiber index eta and longitudinal incidence angle
-/// theta_i, reduced to the cross-section plane (supplement sec. 2, model-spec sec. 7).
+/// theta_i, reduced to the cross-section plane (the paper's supplement, sec. 2;
+/// docs/conventions.md).
 ///
 /// In-plane refraction uses the Bravais index eta' = sqrt(eta^2 - sin^2 theta) / cos
 /// theta; Fresnel uses the real eta at the true 3D incidence angle, cos = cos(theta_i)
