@@ -581,6 +581,29 @@ TEST(ImageFile, TruncatedAndGarbagePngAndJpegThrow) {
         "image size 70000 x 1 is unsupported");
 }
 
+// A header may declare a size only a file of its bytes could hold (k_pixels_per_byte):
+// a few hundred bytes that declare 16384^2 pixels would have the decoders allocate 3 GiB.
+TEST(ImageFile, CompressedFilesCannotDeclareMorePixelsThanTheirBytesHold) {
+    TempDir dir("image_declared");
+    const fs::path exr = dir.path() / "display.exr";
+    write_exr<half>(exr, box(0, 0, 16383, 16383), box(0, 0, 0, 0), {"R", "G", "B"},
+                    Imf::HALF, exr_value);
+    expect_read_error(exr, "image size 16384 x 16384 cannot be held by a file of");
+    std::string png = png_file(16, {std::string(16, '\x10')}, 8, 0);
+    for (std::size_t at : {16u, 20u}) {  // IHDR's width and height, big-endian
+        png[at] = 0;
+        png[at + 1] = 0;
+        png[at + 2] = char(0x40);
+        png[at + 3] = 0;
+    }
+    expect_read_error(dir.write("declared.png", png),
+                      "image size 16384 x 16384 cannot be held by a file of");
+    // An image as large as the bound allows is still read: 2048^2 zero pixels (4 Mi,
+    // k_free_pixels) compress to a few KiB.
+    write_image(dir.path() / "large.png", render::Image(2048, 2048));
+    EXPECT_EQ(read_image(dir.path() / "large.png").width, 2048);
+}
+
 TEST(ImageFile, TruncatedAndMalformedPfmThrows) {
     TempDir dir("image_bad_pfm");
     expect_read_error(dir.write("cut.pfm", "PF\n2 2\n-1.0\n" + std::string(47, '\0')),

@@ -78,6 +78,21 @@ void check_size(const char* what, long long width, long long height,
         where);
 }
 
+/// Throws unless a compressed file of \p file_bytes may hold the \p width x \p height
+/// pixels its header declares: at most k_free_pixels, plus k_pixels_per_byte per byte
+/// of the file (image_file.h). Checked before the decoder allocates the image.
+void check_declared_size(const char* what, long long width, long long height,
+                         std::size_t file_bytes, const std::string& where) {
+    check_size(what, width, height, where);
+    const long long most =
+        k_free_pixels + k_pixels_per_byte * static_cast<long long>(file_bytes);
+    require(width * height <= most,
+            fmt::format("{} size {} x {} cannot be held by a file of {} bytes (at most "
+                        "{} pixels): the file is corrupt or truncated",
+                        what, width, height, file_bytes, most),
+            where);
+}
+
 /// Runs \p body, turning the exceptions of OpenEXR, stb and the allocator into an Error
 /// that starts with \p action and names the file.
 template <typename Body>
@@ -182,10 +197,10 @@ render::Image read_exr(const std::string& bytes, const std::string& where) {
     Imf::InputFile file(stream);
     const Imath::Box2i display = file.header().displayWindow();
     const Imath::Box2i data = file.header().dataWindow();
-    check_size("image", side(display.min.x, display.max.x),
-               side(display.min.y, display.max.y), where);
-    check_size("EXR data window", side(data.min.x, data.max.x),
-               side(data.min.y, data.max.y), where);
+    check_declared_size("image", side(display.min.x, display.max.x),
+                        side(display.min.y, display.max.y), bytes.size(), where);
+    check_declared_size("EXR data window", side(data.min.x, data.max.x),
+                        side(data.min.y, data.max.y), bytes.size(), where);
     const std::vector<const char*> names = exr_channels(file.header().channels(), where);
 
     // Only the rows shared by the two windows are read; other pixels stay black.
@@ -274,7 +289,7 @@ render::Image read_stb(const std::string& bytes, const char* kind,
     int width = 0, height = 0, channels = 0;
     if (!stbi_info_from_memory(data, size, &width, &height, &channels))
         throw stb_error(kind, where);
-    check_size("image", width, height, where);
+    check_declared_size("image", width, height, bytes.size(), where);
 
     if (stbi_is_16_bit_from_memory(data, size)) {
         std::unique_ptr<stbi_us, StbFree> samples(

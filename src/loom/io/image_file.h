@@ -13,6 +13,14 @@ inline constexpr int k_max_image_side = 65536;
 /// write_image accept, so that a corrupt header cannot exhaust memory.
 inline constexpr long long k_max_image_pixels = 1LL << 28;
 
+/// \brief A compressed image file (EXR, PNG, JPEG) may declare at most k_free_pixels
+/// plus k_pixels_per_byte pixels per byte of the file. Real files stay far below: zlib
+/// expands a byte to at most about 1,032, a JPEG block of 64 pixels costs at least two
+/// bits; a header that declares more is corrupt, and would make the decoder allocate
+/// gigabytes for a file of a few hundred bytes. (A 16384^2 image needs 64 KiB.)
+inline constexpr long long k_free_pixels = 1LL << 22;
+inline constexpr long long k_pixels_per_byte = 4096;
+
 /// \brief The exact sRGB electro-optical transfer function (IEC 61966-2-1): an encoded
 /// value in [0, 1] to linear light, `s / 12.92` up to 0.04045 and
 /// `((s + 0.055) / 1.055)^2.4` above. Values outside [0, 1] follow the same formula.
@@ -40,7 +48,8 @@ float linear_to_srgb(float v);
 ///                       photograph to a renderer's scale); 0 leaves them as stored.
 /// \return The image, top row first. Throws Error naming the file if it cannot be read,
 ///         has an unsupported extension, is corrupt or truncated, or is empty or exceeds
-///         k_max_image_side or k_max_image_pixels.
+///         k_max_image_side or k_max_image_pixels, or is compressed and declares more
+///         pixels than its size allows (k_pixels_per_byte).
 render::Image read_image(const std::filesystem::path& path, double exposure_stops = 0);
 
 /// \brief Writes \p image atomically (a temporary file beside \p path, then a rename);
