@@ -8,8 +8,9 @@
 #   TARGET   names without the fuzz_ prefix (default: all); scripts/fuzz.sh --list
 #   -j JOBS  targets run at once (default 1)
 #
-# Prints one line per target (executions, executions per second, seconds, crashes) and
-# exits 1 if any target found a crash, leak, timeout, out-of-memory or UB report; the
+# Prints one line per target (executions, executions per second, seconds, crashes, and
+# slow inputs: over 10 s each, kept but not failures) and exits 1 if any target found a
+# crash, leak, timeout (FUZZ_TIMEOUT), out-of-memory or UB report; the
 # inputs that did are in $FUZZ_OUT/crashes/<target>/ (reproduce one with
 # build-fuzz/fuzz/fuzz_<target> FILE). Exit 2 for a usage or build error.
 #
@@ -95,8 +96,19 @@ mkdir -p "$out/corpus" "$out/crashes" "$out/logs" "$out/results"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
-# run_one TARGET: fuzzes it for $seconds, leaves "execs exec/s seconds crashes rc" in
-# $out/results/TARGET.
+# findings DIR [slow]: how many inputs libFuzzer left in DIR that failed (crash-, leak-,
+# timeout-, oom-), or with "slow" those it only reports as slow (slow-unit-: over 10 s,
+# under the -timeout that makes one a finding).
+findings() {
+    if [[ "${2:-}" == slow ]]; then
+        find "$1" -type f -name 'slow-unit-*' | wc -l
+    else
+        find "$1" -type f ! -name 'slow-unit-*' | wc -l
+    fi
+}
+
+# run_one TARGET: fuzzes it for $seconds, leaves "execs exec/s seconds crashes slow rc"
+# in $out/results/TARGET.
 run_one() {
     local t="$1" corpus="$out/corpus/$1" crashes="$out/crashes/$1" log="$out/logs/$1.log"
     mkdir -p "$corpus" "$crashes"
@@ -106,18 +118,20 @@ run_one() {
     local dict
     dict="$(dict_of "$t")"
     [[ -n "$dict" ]] && args+=(-dict="$root/fuzz/dict/$dict.dict")
-    local before after start rc=0
-    before=$(find "$crashes" -type f | wc -l)
+    local before after slow_before slow_after start rc=0
+    before=$(findings "$crashes")
+    slow_before=$(findings "$crashes" slow)
     start=$(date +%s)
     timeout --signal=INT $((seconds + 4 * per_input + 120)) \
         nice -n "$niceness" "$build_dir/fuzz/fuzz_$t" "${args[@]}" "$corpus" \
         >"$log" 2>&1 || rc=$?
-    after=$(find "$crashes" -type f | wc -l)
+    after=$(findings "$crashes")
+    slow_after=$(findings "$crashes" slow)
     local execs rate
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
     rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-    echo "${execs:-?} ${rate:-?} $(($(date +%s) - start)) $((after - before)) $rc" \
-        >"$out/results/$t"
+    echo "${execs:-?} ${rate:-?} $(($(date +%s) - start)) $((after - before))" \
+        "$((slow_after - slow_before)) $rc" >"$out/results/$t"
 }
 
 running=0
@@ -133,16 +147,17 @@ done
 wait || true
 
 # --- Report ----------------------------------------------------------------------------
-printf '%-12s %12s %9s %8s %8s\n' target executions exec/s seconds crashes
+printf '%-12s %12s %9s %8s %8s %5s\n' target executions exec/s seconds crashes slow
 failed=0
 for t in "${targets[@]}"; do
-    read -r execs rate secs found rc <"$out/results/$t"
+    read -r execs rate secs found slow rc <"$out/results/$t"
     status=""
     if ((rc != 0 || found > 0)); then
         failed=1
         status="  FAIL (exit $rc; $out/logs/$t.log)"
     fi
-    printf '%-12s %12s %9s %8s %8s%s\n' "$t" "$execs" "$rate" "$secs" "$found" "$status"
+    printf '%-12s %12s %9s %8s %8s %5s%s\n' "$t" "$execs" "$rate" "$secs" "$found" "$slow" \
+        "$status"
 done
 if ((failed)); then
     echo "fuzz.sh: findings; inputs in $out/crashes/<target>/, reproduce with" \

@@ -598,8 +598,8 @@ TEST(ImageFile, CompressedFilesCannotDeclareMorePixelsThanTheirBytesHold) {
     }
     expect_read_error(dir.write("declared.png", png),
                       "image size 16384 x 16384 cannot be held by a file of");
-    // An image as large as the bound allows is still read: 2048^2 zero pixels (4 Mi,
-    // k_free_pixels) compress to a few KiB.
+    // A real image well beyond k_free_pixels is still read: 2048^2 zero pixels
+    // compress to about 12 KiB, which may hold 50 Mi pixels.
     write_image(dir.path() / "large.png", render::Image(2048, 2048));
     EXPECT_EQ(read_image(dir.path() / "large.png").width, 2048);
 }

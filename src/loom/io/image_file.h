@@ -18,7 +18,7 @@ inline constexpr long long k_max_image_pixels = 1LL << 28;
 /// expands a byte to at most about 1,032, a JPEG block of 64 pixels costs at least two
 /// bits; a header that declares more is corrupt, and would make the decoder allocate
 /// gigabytes for a file of a few hundred bytes. (A 16384^2 image needs 64 KiB.)
-inline constexpr long long k_free_pixels = 1LL << 22;
+inline constexpr long long k_free_pixels = 1LL << 20;
 inline constexpr long long k_pixels_per_byte = 4096;
 
 /// \brief The exact sRGB electro-optical transfer function (IEC 61966-2-1): an encoded
