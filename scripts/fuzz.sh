@@ -16,7 +16,8 @@
 #
 # Environment: FUZZ_BUILD_DIR (default build-fuzz), FUZZ_OUT (default out/fuzz: corpora,
 # crashes, logs), FUZZ_RSS_MB (default 2048), FUZZ_TIMEOUT (seconds per input, default
-# 20), FUZZ_NICE (niceness of the runs, default 0).
+# 20), FUZZ_NICE (niceness of the runs, default 0), LOOM_WERROR (ON: warnings are errors in
+# the first configure of the fuzz build, as CI sets it).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -86,7 +87,8 @@ command -v clang++-14 >/dev/null || {
 if ! grep -qs '^LOOM_BUILD_FUZZ:BOOL=ON' "$build_dir/CMakeCache.txt"; then
     cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 \
         -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" \
-        -DLOOM_BUILD_FUZZ=ON -DLOOM_BUILD_TESTS=OFF -DLOOM_BUILD_BENCH=OFF >/dev/null \
+        -DLOOM_BUILD_FUZZ=ON -DLOOM_BUILD_TESTS=OFF -DLOOM_BUILD_BENCH=OFF \
+        -DLOOM_WERROR="${LOOM_WERROR:-OFF}" >/dev/null \
         || exit 2
 fi
 cmake --build "$build_dir" --target fuzzers --parallel "$(nproc)" || exit 2
