@@ -25,6 +25,21 @@ std::optional<T> parse_decimal(const std::string& text) {
     return value;
 }
 
+/// Why \p text is not a finite number (std::stod syntax, all of it), or "" when it is;
+/// the number is left in \p value.
+std::string not_a_finite_number(const std::string& text, double& value) {
+    std::size_t used = 0;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (text.empty() || used != text.size())
+        return fmt::format("'{}' is not a number", text);
+    if (!std::isfinite(value)) return fmt::format("'{}' is not a finite number", text);
+    return {};
+}
+
 /// How --help shows an integer range: "[1, 512]", or ">= 1" up to the type's limit.
 std::string range_description(std::int64_t min, std::int64_t max) {
     if (max == k_int_max || max == std::numeric_limits<std::int64_t>::max())
@@ -38,16 +53,9 @@ std::vector<double> parse_list(const std::string& text, const std::string& flag)
     std::vector<double> values;
     std::stringstream in(text);
     for (std::string item; std::getline(in, item, ',');) {
-        std::size_t used = 0;
         double v = 0;
-        try {
-            v = std::stod(item, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        require(used == item.size() && !item.empty(),
-                fmt::format("'{}' is not a number", item), flag);
-        require(std::isfinite(v), fmt::format("'{}' is not a finite number", item), flag);
+        const std::string why = not_a_finite_number(item, v);
+        require(why.empty(), why, flag);
         values.push_back(v);
     }
     require(!values.empty() && text.back() != ',',
@@ -69,18 +77,8 @@ double shortest(Float x) {
 CLI::Validator finite_number() {
     return CLI::Validator(
         [](std::string& text) -> std::string {
-            std::size_t used = 0;
             double v = 0;
-            try {
-                v = std::stod(text, &used);
-            } catch (const std::exception&) {
-                used = 0;
-            }
-            if (text.empty() || used != text.size())
-                return fmt::format("'{}' is not a number", text);
-            if (!std::isfinite(v))
-                return fmt::format("'{}' is not a finite number", text);
-            return {};
+            return not_a_finite_number(text, v);
         },
         "FINITE", "finite number");
 }
