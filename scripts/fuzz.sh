@@ -16,7 +16,9 @@
 #
 # Environment: FUZZ_BUILD_DIR (default build-fuzz), FUZZ_OUT (default out/fuzz: corpora,
 # crashes, logs), FUZZ_RSS_MB (default 2048), FUZZ_TIMEOUT (seconds per input, default
-# 20), FUZZ_NICE (niceness of the runs, default 0), LOOM_WERROR (ON: warnings are errors in
+# 20), FUZZ_NICE (niceness of the runs, default 0), FUZZ_SEED (libFuzzer's -seed: a
+# positive number repeats the same mutations, as CI does; default 0, a new seed per run),
+# LOOM_WERROR (ON: warnings are errors in
 # the first configure of the fuzz build, as CI sets it).
 set -euo pipefail
 
@@ -30,6 +32,8 @@ out="${FUZZ_OUT:-$root/out/fuzz}"
 rss_mb="${FUZZ_RSS_MB:-2048}"
 per_input="${FUZZ_TIMEOUT:-20}"
 niceness="${FUZZ_NICE:-0}"
+seed="${FUZZ_SEED:-0}"
+[[ "$seed" =~ ^[0-9]+$ ]] || { echo "fuzz.sh: FUZZ_SEED must be a number" >&2; exit 2; }
 
 # usage [STATUS]: the header comment, on stdout for --help, else on stderr.
 usage() {
@@ -116,7 +120,7 @@ run_one() {
     mkdir -p "$corpus" "$crashes"
     cp -n "$root/fuzz/corpus/$t"/* "$corpus/" 2>/dev/null || true
     local args=(-max_total_time="$seconds" -rss_limit_mb="$rss_mb" -timeout="$per_input"
-                -print_final_stats=1 -artifact_prefix="$crashes/")
+                -seed="$seed" -print_final_stats=1 -artifact_prefix="$crashes/")
     local dict
     dict="$(dict_of "$t")"
     [[ -n "$dict" ]] && args+=(-dict="$root/fuzz/dict/$dict.dict")

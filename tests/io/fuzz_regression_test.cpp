@@ -16,7 +16,9 @@
 
 #include <loom/core/error.h>
 #include <loom/io/image_file.h>
+#include <loom/io/mesh_file.h>
 #include <loom/io/wif_file.h>
+#include <loom/render/shape_data.h>
 
 #include "support/temp_dir.h"
 
@@ -39,6 +41,7 @@ const std::map<std::string, TargetReader>& readers() {
     static const std::map<std::string, TargetReader> r = {
         // fuzz_png_jpeg reads its input as .png, then as .jpg: stb decodes by content.
         {"exr", {".exr", [](const fs::path& p) { (void)read_image(p); }}},
+        {"ply", {".ply", [](const fs::path& p) { (void)read_mesh_file(p); }}},
         {"png_jpeg", {".jpg", [](const fs::path& p) { (void)read_image(p); }}},
         {"wif", {".wif", [](const fs::path& p) { (void)read_wif_file(p); }}},
     };
@@ -145,6 +148,20 @@ TEST(FuzzRegressions, WifKeyTooLargeForAnInt) {
             << e.what();
         EXPECT_EQ(e.where(), copy.string() + ":25");
     }
+}
+
+// fuzz_ply's find (in a CI run): an element that declares no properties and a count of
+// 0, whose size per instance (0 bytes) the count check divided by (UBSan: division by
+// zero; SIGFPE in a release build). Such an element is allowed and holds nothing.
+TEST(FuzzRegressions, PlyElementOfCountZeroWithoutProperties) {
+    test::TempDir dir("fuzz_regression_ply");
+    const fs::path copy = dir.write(
+        "input.ply", file_bytes(fs::path(LOOM_SOURCE_DIR)
+                                / "tests/io/fuzz_regressions/ply/"
+                                  "element_without_properties_and_count_0.ply"));
+    const render::TriangleMesh mesh = read_mesh_file(copy);
+    EXPECT_EQ(mesh.positions.size(), 3u);
+    EXPECT_EQ(mesh.triangles.size(), 1u);
 }
 
 }  // namespace

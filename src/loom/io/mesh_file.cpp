@@ -477,7 +477,8 @@ private:
                 ? std::uint64_t(std::count(m_bytes.begin(), m_bytes.end(), '\n')) + 1
                 : m_bytes.size();
         for (const PlyElement& e : header.elements) {
-            if (e.count > 0 && e.properties.empty())
+            if (e.count == 0) continue;
+            if (e.properties.empty())
                 throw Error(fmt::format("element '{}' has no properties", e.name),
                             m_file);
             std::uint64_t unit = 1;
