@@ -26,7 +26,7 @@
 #include <loom/io/image_file.h>
 #include <loom/io/patch_files.h>
 #include <loom/io/scene_build.h>
-#include <loom/render/fabric.h>
+#include <loom/render/fabric_desc.h>
 #include <loom/render/path_tracer.h>
 #include <loom/yarn/patch.h>
 #include <loom/yarn/patch_plies.h>

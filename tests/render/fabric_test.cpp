@@ -1,5 +1,6 @@
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
 
 #include <gtest/gtest.h>
 
@@ -176,14 +177,44 @@ TEST(Fabric, NonAbsorbingSheetVanishesInTheFurnace) {
     EXPECT_NEAR(mean, 1, 0.02);
 }
 
-// A higher crimp amplitude makes a thicker slab; the stored patch does not depend on the
-// size of the cloth it covers.
+/// \brief The bytes of the strands of the 3 x 3 tiling of \p set around the cell [0, ax]
+/// x [0, by] whose control points, grown by their radii, have bounds over the cell (a
+/// B-spline lies in the hull of its control points): the curves the walk needs stored.
+std::size_t cell_curve_bytes(const CurveSet& set, const FabricDesc& f) {
+    const CurveSet around = tiled(set, f, 3, 3);  // copy (1, 1) is the cell's own
+    std::size_t bytes = 0;
+    for (std::size_t s = 0; s < around.strand_count(); ++s) {
+        Eigen::AlignedBox2d bounds;
+        for (std::uint32_t k = around.strand_begin[s]; k < around.strand_end(s); ++k) {
+            const Eigen::Vector2d p(around.points[k].x - f.ax, around.points[k].y - f.by);
+            bounds.extend(p - Eigen::Vector2d::Constant(around.radii[k]));
+            bounds.extend(p + Eigen::Vector2d::Constant(around.radii[k]));
+        }
+        if (bounds.intersects(
+                Eigen::AlignedBox2d(Eigen::Vector2d(0, 0), Eigen::Vector2d(f.ax, f.by))))
+            bytes += (around.strand_end(s) - around.strand_begin[s])
+                         * (sizeof(Point3<float>) + sizeof(float))
+                     + sizeof(std::uint32_t);
+    }
+    return bytes;
+}
+
+// A higher crimp amplitude makes a thicker slab. The stored patch holds one period and
+// the neighbours' strands that reach into it, however large the cloth it covers: more
+// than the period alone (yarns cross the cell borders), far less than the 3 x 3 tiling.
 TEST(Fabric, HeightScaleThickensTheSlabAndMemoryIsPerPatch) {
-    const MicroPatch flat(plain_fabric(1)), tall(plain_fabric(2));
+    const FabricDesc f = plain_fabric(1);
+    const MicroPatch flat(f), tall(plain_fabric(2));
     EXPECT_GT(tall.z_max() - tall.z_min(), 1.2f * (flat.z_max() - flat.z_min()));
-    EXPECT_EQ(flat.curve_bytes(), tall.curve_bytes());
+    const std::size_t expected =
+        cell_curve_bytes(f.warp, f) + cell_curve_bytes(f.weft, f);
+    EXPECT_EQ(flat.curve_bytes(), expected);
+    const std::size_t period_points = f.warp.points.size() + f.weft.points.size();
+    EXPECT_GT(flat.curve_bytes(),
+              period_points * (sizeof(Point3<float>) + sizeof(float)));
+    EXPECT_LT(flat.curve_bytes(),
+              5 * period_points * (sizeof(Point3<float>) + sizeof(float)));
     EXPECT_GT(flat.embree_bytes(), 0u);
-    EXPECT_LT(flat.curve_bytes(), 64u * 1024u);
 }
 
 TEST(Fabric, BadFabricsAreRefused) {

@@ -1,11 +1,10 @@
 // Two-scale fabrics: Loom's bsdf `fabric` (a loom.patch/1 patch tiled over a triangle
 // mesh's UVs), and the warp and weft bsdfs of a `patch` shape or a `fabric`.
 
-#include <Eigen/Core>
 #include <array>
 #include <cstddef>
-#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -17,13 +16,6 @@
 
 namespace loom::io::plugins {
 
-namespace {
-
-/// The largest `height_scale` of a `fabric` (render::fabric_from_patch's bound).
-constexpr double k_max_height_scale = 10;
-
-}  // namespace
-
 [[noreturn]] void fabric_needs_uvs(const SceneObject& shape, const SceneObject& bsdf,
                                    bool mesh) {
     fail(shape, fmt::format("{} {}; bsdf 'fabric' ({}) needs a triangle mesh with one UV "
@@ -34,13 +26,12 @@ constexpr double k_max_height_scale = 10;
 }
 
 render::FabricDesc fabric_patch(const SceneObject& bsdf) {
-    render::FabricDesc f;
-    f.patch_u = float(positive_float(bsdf, "patch_u"));
-    f.patch_v = float(positive_float(bsdf, "patch_v"));
+    const float patch_u = float(positive_float(bsdf, "patch_u"));
+    const float patch_v = float(positive_float(bsdf, "patch_v"));
     const double height_scale = bsdf.get_float("height_scale", 1);
-    if (!(height_scale > 0 && height_scale <= k_max_height_scale))
+    if (!(height_scale > 0 && height_scale <= render::k_max_height_scale))
         throw Error(fmt::format("height_scale = {} of {} is outside (0, {}]",
-                                height_scale, bsdf.label(), k_max_height_scale),
+                                height_scale, bsdf.label(), render::k_max_height_scale),
                     where_of(bsdf, "height_scale"));
     const std::filesystem::path path = existing_file(bsdf);
     const PatchFile patch = read_patch_file(path);
@@ -52,17 +43,15 @@ render::FabricDesc fabric_patch(const SceneObject& bsdf) {
                         bsdf.label(), path.string(), fmt::join(patch.a, ", "),
                         fmt::join(patch.b, ", ")),
             where_of(bsdf, "filename"));
-    f.ax = float(patch.a.x());
-    f.by = float(patch.b.y());
+    std::vector<render::FabricPly> plies;
     for (const PatchPly& ply : patch.plies) {
-        CurveSet& set = ply.warp ? f.warp : f.weft;
-        set.strand_begin.push_back(std::uint32_t(set.points.size()));
-        for (const auto& q : ply.control) {
-            set.points.push_back(
-                to_point3f(Eigen::Vector3d(q[0], q[1], q[2] * height_scale)));
-            set.radii.push_back(float(ply.radius));
-        }
+        render::FabricPly& strand =
+            plies.emplace_back(render::FabricPly{ply.warp, ply.radius, {}});
+        for (const auto& q : ply.control) strand.control.emplace_back(q[0], q[1], q[2]);
     }
+    render::FabricDesc f = render::fabric_desc(patch.a, patch.b, plies, height_scale);
+    f.patch_u = patch_u;
+    f.patch_v = patch_v;
     return f;
 }
 

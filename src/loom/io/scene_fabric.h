@@ -7,7 +7,7 @@
 
 #include <loom/io/scene_properties.h>
 #include <loom/io/scene_xml.h>
-#include <loom/render/fabric.h>
+#include <loom/render/fabric_desc.h>
 
 namespace loom::io::plugins {
 
@@ -17,8 +17,8 @@ namespace loom::io::plugins {
                                    bool mesh);
 
 /// \brief The patch of the `fabric` \p bsdf: the plies of its loom.patch/1 file as
-/// strands in patch space, z scaled by `height_scale` (as render::fabric_from_patch
-/// does), and the UV size of one patch. The materials are left to the caller.
+/// strands in patch space, z scaled by `height_scale` (render::fabric_desc), and the UV
+/// size of one patch. The materials are left to the caller.
 render::FabricDesc fabric_patch(const SceneObject& bsdf);
 
 /// \brief The bsdfs of the warp and weft yarns of \p owner (a `patch` shape or a

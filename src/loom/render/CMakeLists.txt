@@ -4,7 +4,7 @@ add_library(loom_render STATIC
     camera.cpp        camera.h
     curve_split.cpp   curve_split.h
     embree_geometry.cpp embree_geometry.h
-    fabric.cpp        fabric.h
+    fabric_desc.cpp   fabric_desc.h
     emitters.cpp      emitters.h
     hair_ball.cpp     hair_ball.h
     hit_point.cpp     hit_point.h
@@ -12,6 +12,8 @@ add_library(loom_render STATIC
     image_compare.cpp image_compare.h
     light.cpp         light.h
     material.cpp      material.h
+    mesh_primitives.cpp mesh_primitives.h
+    micro_patch.cpp   micro_patch.h
     path_tracer.cpp   path_tracer.h
                       scene.h
                       shape_data.h

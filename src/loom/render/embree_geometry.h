@@ -2,7 +2,7 @@
 
 #include <embree3/rtcore.h>
 
-#include <loom/render/scene.h>
+#include <loom/render/shape_data.h>
 
 namespace loom::render {
 

@@ -5,19 +5,13 @@
 #include <variant>
 #include <vector>
 
-#include <loom/render/fabric.h>
+#include <loom/render/fabric_desc.h>
 #include <loom/render/image.h>
 #include <loom/render/light.h>
 #include <loom/render/material.h>
 #include <loom/render/shape_data.h>
 
 namespace loom::render {
-
-/// A sphere (Mitsuba's `sphere`): exact, not tessellated.
-struct Sphere {
-    Point3<float> center;
-    float radius = 1;
-};
 
 /// \brief One object of the scene in world space: its geometry, its material (an index
 /// into Scene::materials) and, for an area emitter, the radiance it emits.

@@ -39,4 +39,10 @@ struct CurveSet {
     }
 };
 
+/// A sphere (Mitsuba's `sphere`): exact, not tessellated.
+struct Sphere {
+    Point3<float> center;
+    float radius = 1;
+};
+
 }  // namespace loom::render

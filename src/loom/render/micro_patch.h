@@ -4,42 +4,13 @@
 #include <optional>
 #include <vector>
 
-#include <loom/render/shape_data.h>
-#include <loom/yarn/patch_plies.h>
+#include <loom/render/fabric_desc.h>
 
 struct RTCDeviceTy;
 struct RTCSceneTy;
 struct RTCGeometryTy;
 
 namespace loom::render {
-
-/// \brief A woven fabric for two-scale rendering (supplement sec. 3, after Zhao et al.
-/// [5]): one stored copy of a periodic yarn patch, instanced over a macro surface.
-///
-/// Patch space: x along the lattice vector a (the weft), y along b (the warp), z the
-/// cloth normal, in the patch's own units (mm for `loom weave`). The patch tiles the
-/// plane with a = (ax, 0, 0), b = (0, by, 0).
-struct FabricDesc {
-    CurveSet warp, weft;  ///< the plies of one period, periodic uniform B-splines
-    float ax = 1, by = 1;
-    int warp_material = 0, weft_material = 0;  ///< fiber materials (Scene::materials)
-    /// The UV extent of one patch on the macro surface: patch space point (x, y) sits at
-    /// (u, v) = (x / ax * patch_u, y / by * patch_v) (mod one patch).
-    float patch_u = 1, patch_v = 1;
-};
-
-/// \brief The fabric of a woven patch (yarn/patch.h, yarn/patch_plies.h): every ply as a
-/// periodic uniform B-spline strand in patch space, warp and weft apart, z scaled by
-/// \p height_scale (the yarns' crimp amplitude; 1 keeps the relaxed patch). Materials and
-/// the UV size are left at their defaults. Throws Error unless the lattice is a = (ax, 0,
-/// 0), b = (0, by, 0).
-FabricDesc fabric_from_patch(const yarn::Patch& patch,
-                             const std::vector<yarn::PliedYarn>& plies,
-                             float height_scale = 1);
-
-/// \p set repeated nx x ny times by the lattice of \p fabric (copy (i, j) shifted by
-/// (i ax, j by, 0)): the brute-force geometry two-scale rendering stands in for.
-CurveSet tiled(const CurveSet& set, const FabricDesc& fabric, int nx, int ny);
 
 /// A ray-yarn intersection inside the patch (positions in the cell's coordinates).
 struct MicroHit {
@@ -83,7 +54,9 @@ public:
 
     float z_min() const { return m_z_min; }
     float z_max() const { return m_z_max; }
-    /// Bytes of the stored curve data (control points and radii, both yarn classes).
+    /// \brief Bytes of the stored curve data (control points, radii and strand offsets,
+    /// both yarn classes): the patch's strands and those of its neighbours that reach
+    /// into the cell.
     std::size_t curve_bytes() const { return m_curve_bytes; }
     /// Bytes Embree allocated for the stored patch (geometry and BVH).
     std::size_t embree_bytes() const { return m_embree_bytes; }

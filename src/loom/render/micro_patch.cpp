@@ -7,7 +7,7 @@
 #include <loom/core/error.h>
 #include <loom/render/accel.h>
 #include <loom/render/embree_geometry.h>
-#include <loom/render/fabric.h>
+#include <loom/render/micro_patch.h>
 
 namespace loom::render {
 
@@ -51,48 +51,6 @@ CurveSet cell_strands(const CurveSet& set, float ax, float by) {
 
 }  // namespace
 
-FabricDesc fabric_from_patch(const yarn::Patch& patch,
-                             const std::vector<yarn::PliedYarn>& plies,
-                             float height_scale) {
-    require(patch.lattice_a.y() == 0 && patch.lattice_a.z() == 0
-                && patch.lattice_b.x() == 0 && patch.lattice_b.z() == 0
-                && plies.size() == patch.yarns.size(),
-            "a fabric needs a patch with lattice a along x and b along y", "fabric");
-    require(std::isfinite(height_scale) && height_scale > 0 && height_scale <= 10,
-            "the fabric's height scale must be in (0, 10]", "fabric");
-    FabricDesc f;
-    f.ax = float(patch.lattice_a.x());
-    f.by = float(patch.lattice_b.y());
-    for (std::size_t y = 0; y < plies.size(); ++y) {
-        CurveSet& set = patch.yarns[y].warp ? f.warp : f.weft;
-        for (const yarn::BsplineFit& ply : plies[y].plies) {
-            set.strand_begin.push_back(std::uint32_t(set.points.size()));
-            for (const yarn::Vec3d& c : ply.control) {
-                set.points.push_back({float(c.x), float(c.y), float(c.z * height_scale)});
-                set.radii.push_back(float(plies[y].ply_radius));
-            }
-        }
-    }
-    return f;
-}
-
-CurveSet tiled(const CurveSet& set, const FabricDesc& f, int nx, int ny) {
-    CurveSet out;
-    out.basis = set.basis;
-    for (int i = 0; i < nx; ++i)
-        for (int j = 0; j < ny; ++j)
-            for (std::size_t s = 0; s < set.strand_count(); ++s) {
-                out.strand_begin.push_back(std::uint32_t(out.points.size()));
-                for (std::uint32_t k = set.strand_begin[s]; k < set.strand_end(s); ++k) {
-                    const auto& q = set.points[k];
-                    out.points.push_back(
-                        {q.x + float(i) * f.ax, q.y + float(j) * f.by, q.z});
-                    out.radii.push_back(set.radii[k]);
-                }
-            }
-    return out;
-}
-
 MicroPatch::MicroPatch(const FabricDesc& f) : m_ax(f.ax), m_by(f.by) {
     require(f.ax > 0 && f.by > 0 && f.ax <= k_max_coordinate && f.by <= k_max_coordinate,
             fmt::format("the patch lattice must be positive and at most {:g}",
@@ -109,8 +67,6 @@ MicroPatch::MicroPatch(const FabricDesc& f) : m_ax(f.ax), m_by(f.by) {
             m_z_min = std::min(m_z_min, set->points[k].z - set->radii[k]);
             m_z_max = std::max(m_z_max, set->points[k].z + set->radii[k]);
         }
-        m_curve_bytes += set->points.size() * (sizeof(Point3<float>) + sizeof(float))
-                         + set->strand_begin.size() * sizeof(std::uint32_t);
     }
     std::atomic<long long> bytes{0};  // the monitor is removed before this goes
     m_device = new_embree_device();
@@ -118,7 +74,10 @@ MicroPatch::MicroPatch(const FabricDesc& f) : m_ax(f.ax), m_by(f.by) {
     m_scene = rtcNewScene(m_device);
     rtcSetSceneBuildQuality(m_scene, RTC_BUILD_QUALITY_HIGH);
     for (const CurveSet* set : {&f.warp, &f.weft}) {
-        RTCGeometry g = bspline_geometry(m_device, cell_strands(*set, f.ax, f.by));
+        const CurveSet stored = cell_strands(*set, f.ax, f.by);
+        m_curve_bytes += stored.points.size() * (sizeof(Point3<float>) + sizeof(float))
+                         + stored.strand_begin.size() * sizeof(std::uint32_t);
+        RTCGeometry g = bspline_geometry(m_device, stored);
         rtcCommitGeometry(g);
         rtcAttachGeometryByID(m_scene, g, unsigned(m_geometry.size()));
         m_geometry.push_back(g);
