@@ -61,6 +61,7 @@ add_subdirectory(src/loom/fit)
 add_subdirectory(src/loom/yarn)
 add_subdirectory(src/loom/render)
 add_subdirectory(src/loom/inverse)
+add_subdirectory(src/loom/predict)
 add_subdirectory(src/loom/io)
 add_subdirectory(apps/loom)
 

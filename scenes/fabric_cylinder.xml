@@ -13,7 +13,10 @@
      thread BCSDF; any file with those two ids, e.g. plies of Chiang `hair`);
      thread: the loom.thread/1 file of both yarns; warp_sigma / weft_sigma: the yarns'
      absorption (per thread radius, replacing the file's); alpha_scale and
-     height_scale: the longitudinal roughness and the yarn amplitude (supplement Fig. 12). -->
+     height_scale: the longitudinal roughness and the yarn amplitude (supplement Fig. 12).
+     Its twin: `loom predict` builds this scene as values (src/loom/predict/
+     cloth_cylinder.h, ClothCylinder); tests/predict/cloth_cylinder_test.cpp holds the two
+     to the same pixels, so change both together. -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <default name="res" value="384"/>

@@ -50,6 +50,7 @@ loom_test_suite(yarn_slow_tests LABEL slow
 
 loom_test_suite(yarn_tests LABEL fast
     SOURCES yarn/plies_test.cpp yarn/relax_test.cpp yarn/weave_draft_test.cpp
+            yarn/weave_test.cpp
     LIBS loom_yarn)
 
 loom_test_suite(render_tests LABEL fast
@@ -61,11 +62,17 @@ loom_test_suite(inverse_tests LABEL fast
     SOURCES inverse/invert_test.cpp inverse/replay_test.cpp inverse/synthetic_test.cpp
     LIBS loom_inverse)
 
+loom_test_suite(predict_tests LABEL fast
+    SOURCES predict/cloth_cylinder_test.cpp
+    LIBS loom_predict loom_io)
+target_compile_definitions(predict_tests PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 loom_test_suite(io_tests LABEL fast
     SOURCES io/capture_file_test.cpp io/circles_file_test.cpp io/curve_file_test.cpp
             io/fit_json_test.cpp io/fuzz_regression_test.cpp io/image_file_test.cpp
             io/mesh_file_test.cpp io/scene_build_test.cpp io/scene_xml_test.cpp
             io/sim2d_json_test.cpp io/sim2d_read_test.cpp io/wif_file_test.cpp
+            io/yarn_bsdfs_test.cpp
     LIBS loom_io OpenEXR::OpenEXR)
 target_compile_definitions(io_tests PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

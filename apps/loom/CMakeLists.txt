@@ -14,7 +14,7 @@ add_executable(loom
     sim2d_command.cpp
     weave_command.cpp
 )
-target_link_libraries(loom PRIVATE loom_io loom_inverse loom_render loom_fit loom_yarn loom_sim2d loom_fiber loom_core CLI11::CLI11
+target_link_libraries(loom PRIVATE loom_io loom_predict loom_inverse loom_render loom_fit loom_yarn loom_sim2d loom_fiber loom_core CLI11::CLI11
     nlohmann_json::nlohmann_json loom_warnings)
 # --plot runs the matplotlib script from the source tree.
 target_compile_definitions(loom PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,33 +1,24 @@
 #pragma once
 
-#include <atomic>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
+#include <loom/predict/predict.h>
 #include <loom/render/image.h>
-#include <loom/render/scene.h>
 
 namespace loom::app {
 
-/// \brief The cloth of \p scene (scenes/fabric_cylinder.xml) rendered with seed 1 at the
-/// scene's samples per pixel, written as \p exr and a PNG preview beside it. Throws
-/// Interrupted if \p stop ends it early (the finished tiles are written).
-render::Image write_cloth(const render::Scene& scene, const std::filesystem::path& exr,
-                          const std::atomic<bool>& stop);
+/// \brief Writes the cloth \p image as \p exr and a PNG preview beside it.
+void write_cloth(const render::Image& image, const std::filesystem::path& exr);
 
-/// \brief Renders the cloth of \p reference_scene (the same scene with other yarns) as
-/// `<dir>/cloth_reference.exr` and compares the predicted \p cloth of \p scene with it:
-/// `<dir>/cloth_compare.png` (predicted | reference | |difference| x 4) and, returned for
-/// the report, the mean-colour ratio and relative RMS difference over blocks of 1/32 of
-/// the image wholly on the cloth (render::compare_blocks), with the part the renders'
-/// noise alone makes. The reference is rendered as two halves with independent seeds
-/// (2, 3; the predicted cloth has seed 1), and how far the halves differ gives that
-/// noise. Throws Interrupted if \p stop ends it early.
-nlohmann::ordered_json compare_with_reference(const render::Scene& scene,
-                                              const render::Image& cloth,
-                                              const render::Scene& reference_scene,
-                                              const std::filesystem::path& dir,
-                                              const std::atomic<bool>& stop);
+/// \brief Writes the cloth of the reference yarns \p reference as
+/// `<dir>/cloth_reference.exr` (and PNG) and `<dir>/cloth_compare.png` (the predicted \p
+/// cloth | reference | |difference| x 4), logs the comparison and returns it for the
+/// report: the mean-colour ratio and relative RMS difference over blocks wholly on the
+/// cloth, with the part the renders' noise alone makes.
+nlohmann::ordered_json write_reference_cloth(const predict::ReferenceCloth& reference,
+                                             const render::Image& cloth,
+                                             const std::filesystem::path& dir);
 
 }  // namespace loom::app

@@ -3,7 +3,6 @@
 
 #include <filesystem>
 #include <memory>
-#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -18,9 +17,8 @@
 #include <loom/io/capture_file.h>
 #include <loom/io/fit_json.h>
 #include <loom/io/patch_files.h>
-#include <loom/io/scene_build.h>
-#include <loom/io/scene_xml.h>
-#include <loom/yarn/relax.h>
+#include <loom/io/yarn_bsdfs.h>
+#include <loom/predict/predict.h>
 
 #include "cloth_outputs.h"
 #include "commands.h"
@@ -43,37 +41,10 @@ fs::path scenes_dir() {
     return fs::path(LOOM_SOURCE_DIR) / "scenes";
 }
 
-/// \brief The yarns of scenes/fabric_cylinder.xml for `-D yarns=` (a `warp` and a `weft`
-/// bsdf): the plies of a synthetic capture as they really scatter, so that `loom
-/// predict` can weave the true thread too. \p fiber: Chiang's model; none: the thread
-/// BCSDF of truth.json beside the file.
-std::string truth_yarns_xml(const std::optional<fiber::ChiangParams<Float, 3>>& fiber) {
-    std::string bsdfs;
-    for (const char* id : {"warp", "weft"})
-        bsdfs += fiber ? fmt::format(R"(    <bsdf type="hair" id="{}">
-        <rgb name="sigma_a" value="{}, {}, {}"/>
-        <float name="longitudinal_roughness" value="{}"/>
-        <float name="azimuthal_roughness" value="{}"/>
-        <float name="scale_tilt" value="{}"/>
-        <float name="int_ior" value="{}"/>
-    </bsdf>
-)",
-                                     id, fiber->sigma_a[0], fiber->sigma_a[1],
-                                     fiber->sigma_a[2], fiber->beta_m, fiber->beta_n,
-                                     fiber->alpha, fiber->eta)
-                       : fmt::format(R"(    <bsdf type="thread" id="{}">
-        <string name="filename" value="truth.json"/>
-    </bsdf>
-)",
-                                     id);
-    return fmt::format(
-        R"(<!-- The yarns this capture's photos show: loom predict weaves them too, beside
-     the predicted cloth (scenes/fabric_cylinder.xml -D yarns=truth_yarns.xml). -->
-<scene version="3.0.0">
-{}</scene>
-)",
-        bsdfs);
-}
+/// The comment heading a synthetic capture's truth_yarns.xml.
+constexpr const char* k_truth_yarns_comment =
+    "The yarns this capture's photos show: loom predict weaves them too, beside\n"
+    "     the predicted cloth (scenes/fabric_cylinder.xml -D yarns=truth_yarns.xml).";
 
 /// \brief A synthetic capture of a 2-ply thread (inverse/synthetic.h): six training
 /// views in capture.json and two held-out views in heldout.json, rendered with the path
@@ -89,8 +60,7 @@ void synthesize(const fs::path& dir, int size, bool chiang) {
     fiber_params.sigma_a = RGB(0.2f, 0.5f, 1.0f);
     const render::Material material =
         chiang ? render::FiberMaterial{fiber::ChiangBcsdf<Float, 3>(fiber_params)}
-               : render::FiberMaterial{
-                   fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(truth))};
+               : predict::thread_material(truth);
     for (const bool held_out : {false, true}) {
         inverse::Capture c = inverse::synthetic_capture(size, held_out);
         render_photos(c, material, 256, held_out ? 100 : 0);
@@ -103,13 +73,10 @@ void synthesize(const fs::path& dir, int size, bool chiang) {
             dir / "truth.json",
             io::thread_to_json(truth, {{"note", "the thread the photos show"}}).dump(2)
                 + "\n");
-    write_file_atomic(
-        dir / "truth_yarns.xml",
-        truth_yarns_xml(chiang ? std::optional(fiber_params) : std::nullopt));
+    write_file_atomic(dir / "truth_yarns.xml",
+                      chiang ? io::yarn_bsdfs_xml(fiber_params, k_truth_yarns_comment)
+                             : io::yarn_bsdfs_xml("truth.json", k_truth_yarns_comment));
 }
-
-/// scenes/fabric_cylinder.xml: a patch on a cylinder of radius 30 and height 80.
-constexpr double k_cylinder_radius = 30, k_cylinder_height = 80;
 
 /// Writes photo | render | difference sheets into \p dir; each photo's relative RMS
 /// error by name.
@@ -121,6 +88,51 @@ nlohmann::ordered_json photo_errors(const inverse::Capture& capture,
     for (std::size_t k = 0; k < errors.size(); ++k)
         out[capture.photos[k].name] = errors[k];
     return out;
+}
+
+/// \brief The artefacts of the inversion into \p out: thread.json, the loss plot, the
+/// photo sheets; and into \p report the inversion's numbers, those of the views held out
+/// (heldout.json beside the capture) and, for a synthetic capture, how far their look is
+/// from the thread the photos were rendered from (truth.json).
+void write_inversion(const inverse::Capture& capture, const fs::path& capture_path,
+                     const predict::Prediction& p, const fs::path& out,
+                     nlohmann::ordered_json& report) {
+    const inverse::InvertResult& r = p.inversion;
+    const fs::path thread_file = out / "thread.json";
+    write_file_atomic(
+        thread_file, io::thread_to_json(
+                         r.params, {{"capture", capture_path.string()}, {"loss", r.loss}})
+                             .dump(2)
+                         + "\n");
+    write_loss_plot(r.losses, out / "loss.png");
+    report["inversion"] = {{"loss", r.loss},
+                           {"iterations", r.iterations},
+                           {"seconds", p.invert_seconds},
+                           {"relative_rms_error_per_photo",
+                            photo_errors(capture, r.params, out / "sheets")}};
+    spdlog::info(
+        "inverted in {:.1f} s (loss {:.4g}): {}; photo | render | difference in {}",
+        p.invert_seconds, r.loss, thread_file.string(), (out / "sheets").string());
+    const fs::path held_out_path = capture_path.parent_path() / "heldout.json",
+                   truth_path = capture_path.parent_path() / "truth.json";
+    if (fs::exists(held_out_path)) {
+        const inverse::Capture held_out = io::read_capture_file(held_out_path);
+        nlohmann::ordered_json h = {{"capture", held_out_path.string()},
+                                    {"relative_rms_error_per_photo",
+                                     photo_errors(held_out, r.params, out / "sheets")}};
+        if (fs::exists(truth_path)) {
+            const fiber::ThreadParams<double, 3> truth = io::read_thread_file(truth_path);
+            for (const inverse::Photo& photo : held_out.photos) {
+                const double d = inverse::appearance_difference(held_out, photo, r.params,
+                                                                truth, 256, 77);
+                h["appearance_difference_from_truth"][photo.name] = d;
+                spdlog::info("held-out view {}: {:.2f} % from the true thread's look",
+                             photo.name, 100 * d);
+            }
+        }
+        report["held_out"] = h;
+    }
+    report["thread"] = io::thread_to_json(r.params, {});
 }
 
 void run(const PredictArgs& a) {
@@ -135,8 +147,12 @@ void run(const PredictArgs& a) {
     const fs::path capture_path = a.capture.empty()
                                       ? scenes_dir() / "capture" / "capture.json"
                                       : fs::path(a.capture);
+    predict::PredictOptions options;
+    options.pattern = a.pattern;
+    options.cylinder.res = a.res;
+    options.cylinder.spp = a.spp;
     // The yarns the photos really show, to weave beside the predicted ones: the option's,
-    // or truth_yarns.xml beside a synthetic capture. Checked here, not after inverting.
+    // or truth_yarns.xml beside a synthetic capture. Read here, not after inverting.
     fs::path reference_yarns = a.reference_yarns;
     if (reference_yarns.empty()
         && fs::exists(capture_path.parent_path() / "truth_yarns.xml"))
@@ -146,120 +162,61 @@ void run(const PredictArgs& a) {
                 fmt::format("--reference-yarns: no file '{}'", reference_yarns.string()),
                 "command line");
         reference_yarns = fs::absolute(reference_yarns);
-        io::load_scene(scenes_dir() / "fabric_cylinder.xml",
-                       {{"yarns", reference_yarns.string()}, {"res", "16"}});
+        options.reference_yarns = io::read_yarn_bsdfs(reference_yarns);
     }
     const fs::path out(a.out);
     make_output_directory(out);
     Timer total;
     nlohmann::ordered_json report = {{"capture", capture_path.string()},
                                      {"pattern", a.pattern}};
-
-    // 1. Invert the thread from its photos.
     const inverse::Capture capture = io::read_capture_file(capture_path);
-    inverse::InvertOptions options;
     InterruptGuard interrupt;
-    options.stop = &interrupt.flag();
-    options.progress = [](const inverse::InvertStep& step) {
+    options.invert.stop = &interrupt.flag();
+    options.invert.progress = [](const inverse::InvertStep& step) {
         if (step.refinement || step.iteration % 50 == 0)
             spdlog::info("invert: stage {} {} {}: loss {:.5g}", step.stage + 1,
                          step.refinement ? "refinement" : "iteration", step.iteration,
                          step.loss);
     };
-    Timer timer;
-    const inverse::InvertResult r = inverse::invert(capture, options);
-    if (!r.complete) throw Interrupted{};
-    const fs::path thread_file = out / "thread.json";
-    write_file_atomic(
-        thread_file, io::thread_to_json(
-                         r.params, {{"capture", capture_path.string()}, {"loss", r.loss}})
-                             .dump(2)
-                         + "\n");
-    const double invert_seconds = timer.seconds();
-    write_loss_plot(r.losses, out / "loss.png");
-    report["inversion"] = {{"loss", r.loss},
-                           {"iterations", r.iterations},
-                           {"seconds", invert_seconds},
-                           {"relative_rms_error_per_photo",
-                            photo_errors(capture, r.params, out / "sheets")}};
-    spdlog::info(
-        "inverted in {:.1f} s (loss {:.4g}): {}; photo | render | difference in {}",
-        invert_seconds, r.loss, thread_file.string(), (out / "sheets").string());
-    // Views kept out of the inversion (heldout.json beside the capture), and for a
-    // synthetic capture the thread its photos were rendered from (truth.json).
-    const fs::path held_out_path = capture_path.parent_path() / "heldout.json",
-                   truth_path = capture_path.parent_path() / "truth.json";
-    if (fs::exists(held_out_path)) {
-        const inverse::Capture held_out = io::read_capture_file(held_out_path);
-        nlohmann::ordered_json h = {{"capture", held_out_path.string()},
-                                    {"relative_rms_error_per_photo",
-                                     photo_errors(held_out, r.params, out / "sheets")}};
-        if (fs::exists(truth_path)) {
-            const fiber::ThreadParams<double, 3> truth = io::read_thread_file(truth_path);
-            for (const inverse::Photo& p : held_out.photos) {
-                const double d =
-                    inverse::appearance_difference(held_out, p, r.params, truth, 256, 77);
-                h["appearance_difference_from_truth"][p.name] = d;
-                spdlog::info("held-out view {}: {:.2f} % from the true thread's look",
-                             p.name, 100 * d);
-            }
-        }
-        report["held_out"] = h;
-    }
-    report["thread"] = io::thread_to_json(r.params, {});
     // The report so far after every step, so that an interrupted run keeps it.
     const auto save_report = [&] {
         report["seconds"] = total.seconds();
         write_file_atomic(out / "report.json", report.dump(2) + "\n");
     };
-    save_report();
-
-    // 2. Weave the fabric.
-    timer.restart();
-    const yarn::WeaveDraft full = yarn::builtin_draft(a.pattern);
-    const yarn::WeaveDraft draft = yarn::crop(full, yarn::minimal_repeat(full));
-    yarn::PatchLayout layout;
-    layout.flatness = 0.6;
-    yarn::Patch patch = yarn::initial_patch(draft, layout);
-    const yarn::RelaxReport relaxed = yarn::relax(patch, yarn::RelaxParams{});
-    const std::vector<yarn::PliedYarn> plies = yarn::ply_patch(patch, yarn::PlyLayout{});
-    const fs::path patch_file = out / "patch.json";
-    write_file_atomic(
-        patch_file,
-        io::patch_to_json(patch, plies, relaxed, {{"pattern", a.pattern}}).dump() + "\n");
-    report["weave"] = {{"patch", patch_file.string()}, {"seconds", timer.seconds()}};
-    save_report();
-
-    // 3. Render it on a cylinder, and beside it the cloth woven from the reference yarns.
-    timer.restart();
-    const std::string sigma = fmt::format("{}, {}, {}", r.params.sigma_a[0],
-                                          r.params.sigma_a[1], r.params.sigma_a[2]);
-    io::SceneDefines defines = {
-        {"patch", fs::absolute(patch_file).string()},
-        {"thread", fs::absolute(thread_file).string()},
-        {"patch_u",
-         fmt::format("{}", patch.lattice_a.x() / (2 * Pi * k_cylinder_radius))},
-        {"patch_v", fmt::format("{}", patch.lattice_b.y() / k_cylinder_height)},
-        {"warp_sigma", sigma},
-        {"weft_sigma", sigma},
-        {"spp", std::to_string(a.spp)},
-        {"res", std::to_string(a.res)}};
-    const fs::path cylinder = scenes_dir() / "fabric_cylinder.xml";
-    const render::Scene scene = io::load_scene(cylinder, defines);
-    const render::Image cloth = write_cloth(scene, out / "cloth.exr", interrupt.flag());
-    report["render"] = {{"image", (out / "cloth.exr").string()},
-                        {"spp", a.spp},
-                        {"seconds", timer.seconds()}};
-    save_report();
-    if (!reference_yarns.empty()) {
-        timer.restart();
-        defines["yarns"] = reference_yarns.string();
-        report["reference"] = compare_with_reference(
-            scene, cloth, io::load_scene(cylinder, defines), out, interrupt.flag());
-        report["reference"]["yarns"] = reference_yarns.string();
-        report["reference"]["seconds"] = timer.seconds();
+    const auto write_step = [&](predict::PredictStep step, const predict::Prediction& p) {
+        switch (step) {
+            case predict::PredictStep::Inverted:
+                write_inversion(capture, capture_path, p, out, report);
+                break;
+            case predict::PredictStep::Woven: {
+                const fs::path patch_file = out / "patch.json";
+                write_file_atomic(
+                    patch_file, io::patch_to_json(p.weave.patch, p.weave.plies,
+                                                  p.weave.relax, {{"pattern", a.pattern}})
+                                        .dump()
+                                    + "\n");
+                report["weave"] = {{"patch", patch_file.string()},
+                                   {"seconds", p.weave_seconds}};
+                break;
+            }
+            case predict::PredictStep::Rendered:
+                write_cloth(p.cloth.image, out / "cloth.exr");
+                if (p.cloth.tiles_done < p.cloth.tiles) return;
+                report["render"] = {{"image", (out / "cloth.exr").string()},
+                                    {"spp", a.spp},
+                                    {"seconds", p.cloth.seconds}};
+                break;
+            case predict::PredictStep::Compared:
+                report["reference"] =
+                    write_reference_cloth(*p.reference, p.cloth.image, out);
+                report["reference"]["yarns"] = reference_yarns.string();
+                report["reference"]["seconds"] = p.reference->seconds;
+                break;
+        }
         save_report();
-    }
+    };
+    const predict::Prediction p = predict::predict(capture, options, write_step);
+    if (!p.complete) throw Interrupted{};
     spdlog::info("predicted {} in {:.1f} s: {}", a.pattern, total.seconds(),
                  (out / "cloth.png").string());
 }

@@ -12,11 +12,9 @@
 #include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
-#include <loom/core/timer.h>
 #include <loom/io/patch_files.h>
 #include <loom/io/wif_file.h>
-#include <loom/yarn/patch_plies.h>
-#include <loom/yarn/relax.h>
+#include <loom/yarn/weave.h>
 
 #include "arguments.h"
 #include "commands.h"
@@ -52,9 +50,18 @@ void run(WeaveArgs& a) {
     a.relax.validate();
     a.plies.validate();
     const yarn::WeaveDraft full = load_draft(a.pattern);
-    const yarn::Repeat repeat = yarn::minimal_repeat(full);
-    const yarn::WeaveDraft draft = yarn::crop(full, repeat);
-    yarn::Patch patch = yarn::initial_patch(draft, a.layout);
+    const yarn::Weave woven = [&] {
+        InterruptGuard interrupt;
+        return yarn::weave(full, {.layout = a.layout,
+                                  .relax = a.relax,
+                                  .plies = a.plies,
+                                  .relax_patch = !a.no_relax,
+                                  .stop = &interrupt.flag()});
+    }();
+    const yarn::Repeat& repeat = woven.repeat;
+    const yarn::WeaveDraft& draft = woven.draft;
+    const yarn::Patch& patch = woven.patch;
+    const yarn::RelaxReport& report = woven.relax;
     spdlog::info("{}: {} ends x {} picks, minimal repeat {} x {}{}", full.name, full.ends,
                  full.picks, repeat.ends, repeat.picks,
                  repeat.whole ? "" : " (the draft is not a whole number of repeats)");
@@ -74,24 +81,19 @@ void run(WeaveArgs& a) {
             "the draft's",
             worst_cover, 1 / std::sqrt(3.0));
     spdlog::debug("drawdown (top pick first):\n{}", yarn::drawdown_text(draft));
-    Timer timer;
-    yarn::RelaxReport report;
-    if (!a.no_relax) {
-        InterruptGuard interrupt;
-        report = yarn::relax(patch, a.relax, &interrupt.flag());
+    if (!a.no_relax)
         spdlog::info(
             "relaxed in {:.2f} s: energy {:.6g} -> {:.6g}, largest force {:.3g}, "
             "{} iterations{}",
-            timer.seconds(), report.initial_energy, report.energy, report.residual,
+            woven.relax_seconds, report.initial_energy, report.energy, report.residual,
             report.iterations, report.converged ? "" : " (not converged)");
-        if (interrupt.flag().load()) throw Interrupted{};
-    }
+    if (!woven.complete) throw Interrupted{};
     const double clearance = yarn::min_clearance(patch);
     if (clearance < 0.99)
         spdlog::warn("yarn centerlines come within {:.3f} of their half-width sums",
                      clearance);
 
-    std::vector<yarn::PliedYarn> plies = yarn::ply_patch(patch, a.plies);
+    const std::vector<yarn::PliedYarn>& plies = woven.plies;
     double worst = 0;
     for (const yarn::PliedYarn& y : plies)
         for (const yarn::BsplineFit& f : y.plies) worst = std::max(worst, f.max_error);

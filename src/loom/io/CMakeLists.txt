@@ -21,6 +21,7 @@ add_library(loom_io STATIC
     stb_input.cpp     stb_input.h
     text_scan.cpp     text_scan.h
     wif_file.cpp      wif_file.h
+    yarn_bsdfs.cpp    yarn_bsdfs.h
 )
 target_link_libraries(loom_io PUBLIC loom_inverse loom_sim2d loom_fit loom_yarn loom_render
     loom_core nlohmann_json::nlohmann_json PRIVATE pugixml::pugixml loom_warnings)

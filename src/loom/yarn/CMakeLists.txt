@@ -3,6 +3,7 @@ add_library(loom_yarn STATIC
     patch_plies.cpp  patch_plies.h
     plies.cpp        plies.h
     relax.cpp        relax.h
+    weave.cpp        weave.h
     weave_draft.cpp  weave_draft.h
 )
 target_link_libraries(loom_yarn PUBLIC loom_math loom_core Eigen3::Eigen PRIVATE loom_warnings)

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <atomic>
+#include <vector>
+
+#include <loom/yarn/patch.h>
+#include <loom/yarn/patch_plies.h>
+#include <loom/yarn/relax.h>
+#include <loom/yarn/weave_draft.h>
+
+namespace loom::yarn {
+
+/// How weave() lays out, relaxes and plies a patch.
+struct WeaveOptions {
+    PatchLayout layout;
+    RelaxParams relax;
+    PlyLayout plies;
+    bool relax_patch = true;  ///< false: keep the initial parametric yarns
+    /// Set from another thread to end the relaxation early (weave() is then incomplete).
+    const std::atomic<bool>* stop = nullptr;
+};
+
+/// What weave() made, step by step.
+struct Weave {
+    Repeat repeat;     ///< the draft's minimal repeat
+    WeaveDraft draft;  ///< the draft cropped to it
+    Patch patch;       ///< the relaxed (or initial) periodic patch
+    RelaxReport relax;
+    double relax_seconds = 0;
+    std::vector<PliedYarn> plies;  ///< per yarn of the patch; empty if not complete
+    bool complete = false;         ///< false: stopped during the relaxation
+};
+
+/// \brief A woven patch from \p draft (supplement sec. 3): the draft cropped to its
+/// minimal repeat, the initial patch of that repeat (tiled to the layout's size),
+/// relaxed to equilibrium unless options.relax_patch is false, and its yarns split into
+/// twisted plies. Throws Error for a layout, relaxation or ply setting out of range. If
+/// options.stop is set during the relaxation, returns the patch so far without plies
+/// (complete false).
+Weave weave(const WeaveDraft& draft, const WeaveOptions& options);
+
+}  // namespace loom::yarn

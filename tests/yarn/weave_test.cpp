@@ -1,0 +1,113 @@
+// yarn::weave: the step sequence it stands for (minimal repeat, initial patch, relax,
+// plies), its crop of a draft of several repeats, the periodic patch it makes, and its
+// stop.
+
+#include <atomic>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <loom/yarn/weave.h>
+
+namespace loom::yarn {
+namespace {
+
+/// \p d (one repeat) repeated \p n times across and up.
+WeaveDraft tiled_draft(const WeaveDraft& d, int n) {
+    WeaveDraft t = d;
+    t.ends = n * d.ends;
+    t.picks = n * d.picks;
+    t.warp_over.assign(std::size_t(t.ends) * std::size_t(t.picks), 0);
+    for (int j = 0; j < t.picks; ++j)
+        for (int i = 0; i < t.ends; ++i)
+            t.warp_over[std::size_t(j) * std::size_t(t.ends) + std::size_t(i)] =
+                d.over(i % d.ends, j % d.picks);
+    const auto repeat = [n](auto v) {
+        auto out = v;
+        for (int k = 1; k < n; ++k) out.insert(out.end(), v.begin(), v.end());
+        return out;
+    };
+    t.warp_colors = repeat(d.warp_colors);
+    t.weft_colors = repeat(d.weft_colors);
+    t.warp_spacing = repeat(d.warp_spacing);
+    t.warp_thickness = repeat(d.warp_thickness);
+    t.weft_spacing = repeat(d.weft_spacing);
+    t.weft_thickness = repeat(d.weft_thickness);
+    return t;
+}
+
+void expect_same_patch(const Patch& a, const Patch& b) {
+    EXPECT_EQ(a.lattice_a, b.lattice_a);
+    EXPECT_EQ(a.lattice_b, b.lattice_b);
+    ASSERT_EQ(a.yarns.size(), b.yarns.size());
+    for (std::size_t y = 0; y < a.yarns.size(); ++y)
+        EXPECT_EQ(a.yarns[y].points, b.yarns[y].points);
+}
+
+void expect_same_plies(const std::vector<PliedYarn>& a, const std::vector<PliedYarn>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t y = 0; y < a.size(); ++y) {
+        EXPECT_EQ(a[y].ply_radius, b[y].ply_radius);
+        ASSERT_EQ(a[y].plies.size(), b[y].plies.size());
+        for (std::size_t k = 0; k < a[y].plies.size(); ++k)
+            for (std::size_t c = 0; c < a[y].plies[k].control.size(); ++c) {
+                const Vec3d &p = a[y].plies[k].control[c], &q = b[y].plies[k].control[c];
+                EXPECT_TRUE(p.x == q.x && p.y == q.y && p.z == q.z);
+            }
+    }
+}
+
+// weave() is the sequence `loom weave` and `loom predict` ran step by step.
+TEST(Weave, IsTheStepsInOrder) {
+    const WeaveDraft full = builtin_draft("twill:2/1");
+    WeaveOptions options;
+    options.layout.flatness = 0.6;
+    options.relax.max_iterations = 300;
+    const Weave w = weave(full, options);
+    ASSERT_TRUE(w.complete);
+
+    const Repeat repeat = minimal_repeat(full);
+    Patch patch = initial_patch(crop(full, repeat), options.layout);
+    const RelaxReport report = relax(patch, options.relax);
+    EXPECT_EQ(w.repeat.ends, repeat.ends);
+    EXPECT_EQ(w.repeat.picks, repeat.picks);
+    EXPECT_EQ(w.relax.energy, report.energy);
+    EXPECT_EQ(w.relax.iterations, report.iterations);
+    expect_same_patch(w.patch, patch);
+    expect_same_plies(w.plies, ply_patch(patch, options.plies));
+}
+
+// A draft of 3 x 3 repeats weaves the patch of one repeat (the minimal tile), and that
+// patch tiles the plane: every yarn's last node continues into its first node moved by
+// the yarn's period, a lattice vector, one node spacing along the yarn away.
+TEST(Weave, CropsToTheMinimalRepeatAndTiles) {
+    const WeaveDraft one = builtin_draft("plain");
+    WeaveOptions options;
+    options.relax_patch = false;
+    const Weave big = weave(tiled_draft(one, 3), options), small = weave(one, options);
+    EXPECT_EQ(big.draft.ends, one.ends);
+    EXPECT_EQ(big.draft.picks, one.picks);
+    EXPECT_TRUE(big.repeat.whole);
+    expect_same_patch(big.patch, small.patch);
+    for (const PatchYarn& y : big.patch.yarns) {
+        EXPECT_TRUE(y.period == big.patch.lattice_a || y.period == big.patch.lattice_b);
+        const Eigen::Vector3d step = y.points.front() + y.period - y.points.back();
+        const Eigen::Vector3d first = y.points[1] - y.points[0];
+        EXPECT_NEAR(step.head<2>().norm(), first.head<2>().norm(), 1e-12);
+    }
+    EXPECT_EQ(big.plies.size(), big.patch.yarns.size());
+}
+
+// A stop set before the relaxation leaves the patch unrelaxed and without plies.
+TEST(Weave, StopsDuringTheRelaxation) {
+    const std::atomic<bool> stop{true};
+    WeaveOptions options;
+    options.stop = &stop;
+    const Weave w = weave(builtin_draft("plain"), options);
+    EXPECT_FALSE(w.complete);
+    EXPECT_TRUE(w.plies.empty());
+    EXPECT_FALSE(w.relax.converged);
+}
+
+}  // namespace
+}  // namespace loom::yarn
