@@ -1,5 +1,6 @@
 // loom predict end to end (slow label: full inversions).
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -49,7 +50,12 @@ TEST(PredictCli, InvertsWeavesAndRendersTheDefaultCapture) {
 }
 
 // A synthetic capture of Chiang fibers (--synthesize --chiang), then a prediction from it
-// as from a user's capture.
+// as from a user's capture. The thread BCSDF cannot match Chiang's model exactly, but the
+// inverted thread must hold on views the inversion did not see about as well as on those
+// it fitted, and its cloth must look like the cloth of the Chiang plies themselves
+// (truth_yarns.xml). On fixed seeds this run gives held-out errors 0.20 and 0.25 against
+// at most 0.23 in training, and a mean colour ratio of 1.16 to 1.23 at a noise of 115 %
+// per pixel (2 spp) over 150 pixels, about 9 % on their mean.
 TEST(PredictCli, SynthesizesAChiangCaptureAndPredictsFromIt) {
     const auto dir = std::filesystem::temp_directory_path()
                      / ("loom_cli_chiang_" + std::to_string(::getpid()));
@@ -63,8 +69,25 @@ TEST(PredictCli, SynthesizesAChiangCaptureAndPredictsFromIt) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(loom::io::read_image(dir / "out" / "sheets" / "front_sheet.png").width,
               3 * 32);
-    // The capture's truth_yarns.xml: the cloth of Chiang plies, rendered beside.
-    EXPECT_TRUE(std::filesystem::exists(dir / "capture" / "truth_yarns.xml"));
+    const nlohmann::json report =
+        nlohmann::json::parse(std::ifstream(dir / "out" / "report.json"));
+    double worst_fitted = 0;
+    for (const auto& [view, error] :
+         report["inversion"]["relative_rms_error_per_photo"].items()) {
+        EXPECT_LT(error.get<double>(), 0.3) << view;
+        worst_fitted = std::max(worst_fitted, error.get<double>());
+    }
+    const nlohmann::json& held_out = report["held_out"]["relative_rms_error_per_photo"];
+    ASSERT_EQ(held_out.size(), 2u);
+    for (const auto& [view, error] : held_out.items())
+        EXPECT_LT(error.get<double>(), 1.5 * worst_fitted) << view;
+    // The cloth of the capture's truth_yarns.xml (Chiang plies), rendered beside.
+    const nlohmann::json& reference = report["reference"];
     EXPECT_EQ(loom::io::read_image(dir / "out" / "cloth_reference.exr").width, 16);
+    EXPECT_GT(reference["blocks"].get<int>(), 100);
+    for (const auto& ratio : reference["mean_colour_ratio"])
+        EXPECT_NEAR(ratio.get<double>(), 1, 0.3);
+    EXPECT_LT(reference["block_relative_rms"].get<double>(),
+              1.5 * reference["block_relative_rms_from_noise"].get<double>());
     std::filesystem::remove_all(dir);
 }

@@ -1,5 +1,6 @@
 // Yarns files (io/yarn_bsdfs.h): what yarn_bsdfs_xml writes, read_yarn_bsdfs reads back
-// as the same fiber models; a file without both ids or with a surface bsdf is refused.
+// as the same fiber models (eta as int_ior over air, as the scene loader reads it); a
+// file without both ids or with a surface bsdf is refused.
 
 #include <variant>
 
@@ -33,7 +34,8 @@ TEST(YarnBsdfs, ChiangFibersRoundTrip) {
         EXPECT_EQ(q.beta_m, p.beta_m);
         EXPECT_EQ(q.beta_n, p.beta_n);
         EXPECT_EQ(q.alpha, p.alpha);
-        EXPECT_EQ(q.eta, p.eta);
+        // int_ior is read over Mitsuba's default ext_ior, air's 1.000277.
+        EXPECT_NEAR(q.eta, p.eta / 1.000277f, 1e-6f);
     }
 }
 
@@ -45,9 +47,10 @@ TEST(YarnBsdfs, ThreadFileBesideTheYarnsFile) {
     dir.write("t.json", thread_to_json(t, {}).dump());
     const auto yarns = read_yarn_bsdfs(dir.write("y.xml", yarn_bsdfs_xml("t.json", "x")));
     const Spectrum<Float, 3> sigma_a(0.1f, 0.2f, 0.3f);
-    for (const render::Material& m : yarns)
-        EXPECT_EQ(std::get<fiber::ThreadBcsdf<Float, 3>>(model(m)).params().sigma_a,
-                  sigma_a);
+    for (const render::Material& m : yarns) {
+        const auto& thread = std::get<fiber::ThreadBcsdf<Float, 3>>(model(m));
+        EXPECT_EQ(thread.params().sigma_a, sigma_a);
+    }
 }
 
 TEST(YarnBsdfs, RefusesMissingIdsAndSurfaces) {
