@@ -8,8 +8,8 @@
 #include <loom/core/rng.h>
 #include <loom/render/accel.h>
 #include <loom/render/emitters.h>
-#include <loom/render/micro_patch.h>
 #include <loom/render/image.h>
+#include <loom/render/micro_patch.h>
 #include <loom/render/scene.h>
 
 namespace loom::render {
