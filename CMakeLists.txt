@@ -64,6 +64,10 @@ add_subdirectory(src/loom/inverse)
 add_subdirectory(src/loom/io)
 add_subdirectory(apps/loom)
 
+# Fixtures shared by the tests and the benchmarks (tests/support/CMakeLists.txt).
+if(LOOM_BUILD_TESTS OR LOOM_BUILD_BENCH)
+    add_subdirectory(tests/support)
+endif()
 if(LOOM_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)

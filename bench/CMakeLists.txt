@@ -4,7 +4,8 @@ target_link_libraries(loom_bench PRIVATE loom_fiber loom_fit loom_sim2d benchmar
 
 # End-to-end render benchmark (a plain program: one run is seconds long).
 add_executable(render_hairball render_hairball.cpp)
-target_link_libraries(render_hairball PRIVATE loom_render loom_io loom_warnings)
+target_link_libraries(render_hairball PRIVATE loom_render loom_io loom_test_support
+    loom_warnings)
 add_executable(render_fabric render_fabric.cpp)
 target_link_libraries(render_fabric PRIVATE loom_render loom_warnings)
 add_executable(invert_roundtrip invert_roundtrip.cpp)

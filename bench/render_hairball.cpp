@@ -15,11 +15,11 @@
 
 #include <loom/core/parallel.h>
 #include <loom/core/timer.h>
-#include <loom/io/image_file.h>
-#include <loom/render/hair_ball.h>
+#include <loom/io/formats/image_file.h>
 #include <loom/render/path_tracer.h>
 
 #include "bench_args.h"
+#include "support/hair_ball.h"
 
 namespace {
 

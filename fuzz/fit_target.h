@@ -9,7 +9,7 @@
 #include <vector>
 
 #include <loom/fit/fitter.h>
-#include <loom/io/sim2d_json.h>
+#include <loom/io/schemas/sim2d_json.h>
 
 namespace loom::fuzz {
 

@@ -2,7 +2,7 @@
 // files it names resolve in the scratch directory, which holds small ones
 // (fuzz::install_assets).
 
-#include <loom/io/capture_file.h>
+#include <loom/io/schemas/capture_json.h>
 
 #include "fuzz_support.h"
 

@@ -1,7 +1,7 @@
 // libFuzzer target: io::read_circles_file on a measured cross-section, with the
 // enclosing radius found from the fibers and with a given one.
 
-#include <loom/io/circles_file.h>
+#include <loom/io/formats/circles_file.h>
 
 #include "fuzz_support.h"
 

@@ -1,7 +1,7 @@
 // libFuzzer target: io::read_curve_file on Mitsuba curve text, as B-spline and as
 // linear strands.
 
-#include <loom/io/curve_file.h>
+#include <loom/io/formats/curve_file.h>
 
 #include "fuzz_support.h"
 

@@ -1,6 +1,6 @@
 // libFuzzer target: io::read_image on an OpenEXR file.
 
-#include <loom/io/image_file.h>
+#include <loom/io/formats/image_file.h>
 
 #include "fuzz_support.h"
 

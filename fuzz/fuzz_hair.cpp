@@ -1,7 +1,7 @@
 // libFuzzer target: io::read_hair_file on Cem Yuksel's binary .hair format, with the
 // header's default thickness and with a given radius.
 
-#include <loom/io/curve_file.h>
+#include <loom/io/formats/curve_file.h>
 
 #include "fuzz_support.h"
 

@@ -1,6 +1,6 @@
 // libFuzzer target: io::read_mesh_file on a Wavefront OBJ file.
 
-#include <loom/io/mesh_file.h>
+#include <loom/io/formats/mesh_file.h>
 
 #include "fuzz_support.h"
 

@@ -1,7 +1,8 @@
 // libFuzzer target: the loom.patch/1 reader that the `patch` shape and the `fabric` bsdf
 // share (io::plugins::read_patch_file).
 
-#include <loom/io/scene_shapes.h>
+#include <loom/io/scene/scene_shapes.h>
+#include <loom/io/schemas/patch_json.h>
 
 #include "fuzz_support.h"
 

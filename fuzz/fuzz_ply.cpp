@@ -1,7 +1,7 @@
 // libFuzzer target: io::read_mesh_file on a PLY file (ascii, binary little and big
 // endian: the seeds hold all three).
 
-#include <loom/io/mesh_file.h>
+#include <loom/io/formats/mesh_file.h>
 
 #include "fuzz_support.h"
 

@@ -1,7 +1,7 @@
 // libFuzzer target: io::read_image on PNG and JPEG files (the input read as `.png` and
 // as `.jpg`; the seeds hold both kinds).
 
-#include <loom/io/image_file.h>
+#include <loom/io/formats/image_file.h>
 
 #include "fuzz_support.h"
 

@@ -2,8 +2,8 @@
 // with every file it names read; no rendering). Relative filenames resolve in the
 // scratch directory, which holds fuzz/assets/.
 
-#include <loom/io/scene_build.h>
-#include <loom/io/scene_xml.h>
+#include <loom/io/scene/scene_build.h>
+#include <loom/io/scene/scene_xml.h>
 
 #include "fuzz_support.h"
 

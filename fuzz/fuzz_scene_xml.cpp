@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include <loom/io/scene_xml.h>
+#include <loom/io/scene/scene_xml.h>
 
 #include "fuzz_support.h"
 

@@ -7,7 +7,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <loom/io/image_file.h>
+#include <loom/io/formats/image_file.h>
 
 namespace loom::fuzz {
 

@@ -1,6 +1,6 @@
 // libFuzzer target: io::read_thread_file on a loom.thread/1 file.
 
-#include <loom/io/fit_json.h>
+#include <loom/io/schemas/fit_json.h>
 
 #include "fuzz_support.h"
 

@@ -1,6 +1,6 @@
 // libFuzzer target: io::read_wif_file on a Weaving Information File.
 
-#include <loom/io/wif_file.h>
+#include <loom/io/formats/wif_file.h>
 
 #include "fuzz_support.h"
 

@@ -55,17 +55,20 @@ loom_test_suite(yarn_tests LABEL fast
 loom_test_suite(render_tests LABEL fast
     SOURCES render/fabric_test.cpp render/hit_point_test.cpp
             render/image_compare_test.cpp render/light_test.cpp render/render_test.cpp
-    LIBS loom_render)
+    LIBS loom_render loom_test_support)
 
 loom_test_suite(inverse_tests LABEL fast
     SOURCES inverse/invert_test.cpp inverse/replay_test.cpp inverse/synthetic_test.cpp
     LIBS loom_inverse)
 
 loom_test_suite(io_tests LABEL fast
-    SOURCES io/capture_file_test.cpp io/circles_file_test.cpp io/curve_file_test.cpp
-            io/fit_json_test.cpp io/fuzz_regression_test.cpp io/image_file_test.cpp
-            io/mesh_file_test.cpp io/scene_build_test.cpp io/scene_xml_test.cpp
-            io/sim2d_json_test.cpp io/sim2d_read_test.cpp io/wif_file_test.cpp
+    SOURCES io/fuzz_regression_test.cpp
+            io/scene/scene_build_test.cpp io/scene/scene_xml_test.cpp
+            io/formats/circles_file_test.cpp io/formats/curve_file_test.cpp
+            io/formats/image_file_test.cpp io/formats/mesh_file_test.cpp
+            io/formats/wif_file_test.cpp
+            io/schemas/capture_json_test.cpp io/schemas/fit_json_test.cpp
+            io/schemas/sim2d_json_test.cpp io/schemas/sim2d_read_test.cpp
     LIBS loom_io OpenEXR::OpenEXR)
 target_compile_definitions(io_tests PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

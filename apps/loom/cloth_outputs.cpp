@@ -7,7 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include <loom/core/interrupt.h>
-#include <loom/io/image_file.h>
+#include <loom/io/formats/image_file.h>
 #include <loom/render/image_compare.h>
 #include <loom/render/path_tracer.h>
 

@@ -14,8 +14,8 @@
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
 #include <loom/core/timer.h>
-#include <loom/io/fit_json.h>
-#include <loom/io/sim2d_json.h>
+#include <loom/io/schemas/fit_json.h>
+#include <loom/io/schemas/sim2d_json.h>
 
 #include "arguments.h"
 #include "commands.h"

@@ -13,7 +13,7 @@
 #include <loom/core/rng.h>
 #include <loom/core/timer.h>
 #include <loom/fiber/furnace.h>
-#include <loom/io/fit_json.h>
+#include <loom/io/schemas/fit_json.h>
 
 #include "arguments.h"
 #include "commands.h"

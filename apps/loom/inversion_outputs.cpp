@@ -6,7 +6,7 @@
 
 #include <loom/core/atomic_file.h>
 #include <loom/inverse/replay.h>
-#include <loom/io/image_file.h>
+#include <loom/io/formats/image_file.h>
 #include <loom/render/image_compare.h>
 
 #include "plotting.h"

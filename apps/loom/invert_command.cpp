@@ -13,8 +13,8 @@
 #include <loom/core/timer.h>
 #include <loom/inverse/invert.h>
 #include <loom/inverse/replay.h>
-#include <loom/io/capture_file.h>
-#include <loom/io/fit_json.h>
+#include <loom/io/schemas/capture_json.h>
+#include <loom/io/schemas/fit_json.h>
 
 #include "arguments.h"
 #include "commands.h"

@@ -15,11 +15,11 @@
 #include <loom/core/timer.h>
 #include <loom/inverse/invert.h>
 #include <loom/inverse/synthetic.h>
-#include <loom/io/capture_file.h>
-#include <loom/io/fit_json.h>
-#include <loom/io/patch_files.h>
-#include <loom/io/scene_build.h>
-#include <loom/io/scene_xml.h>
+#include <loom/io/scene/scene_build.h>
+#include <loom/io/scene/scene_xml.h>
+#include <loom/io/schemas/capture_json.h>
+#include <loom/io/schemas/fit_json.h>
+#include <loom/io/schemas/patch_json.h>
 #include <loom/yarn/relax.h>
 
 #include "cloth_outputs.h"

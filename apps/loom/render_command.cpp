@@ -11,9 +11,9 @@
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
 #include <loom/core/parallel.h>
-#include <loom/io/image_file.h>
-#include <loom/io/scene_build.h>
-#include <loom/io/scene_xml.h>
+#include <loom/io/formats/image_file.h>
+#include <loom/io/scene/scene_build.h>
+#include <loom/io/scene/scene_xml.h>
 #include <loom/render/path_tracer.h>
 
 #include "arguments.h"

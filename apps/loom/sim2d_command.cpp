@@ -10,8 +10,8 @@
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
 #include <loom/core/timer.h>
-#include <loom/io/circles_file.h>
-#include <loom/io/sim2d_json.h>
+#include <loom/io/formats/circles_file.h>
+#include <loom/io/schemas/sim2d_json.h>
 
 #include "arguments.h"
 #include "commands.h"

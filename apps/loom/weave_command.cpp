@@ -13,8 +13,8 @@
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
 #include <loom/core/timer.h>
-#include <loom/io/patch_files.h>
-#include <loom/io/wif_file.h>
+#include <loom/io/formats/wif_file.h>
+#include <loom/io/schemas/patch_json.h>
 #include <loom/yarn/patch_plies.h>
 #include <loom/yarn/relax.h>
 

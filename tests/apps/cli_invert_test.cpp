@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include <loom/io/fit_json.h>
-#include <loom/io/image_file.h>
+#include <loom/io/formats/image_file.h>
+#include <loom/io/schemas/fit_json.h>
 
 #include "support/cli_run.h"
 

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include <loom/io/image_file.h>
+#include <loom/io/formats/image_file.h>
 
 #include "support/cli_run.h"
 

@@ -15,9 +15,9 @@
 #include <gtest/gtest.h>
 
 #include <loom/core/error.h>
-#include <loom/io/image_file.h>
-#include <loom/io/mesh_file.h>
-#include <loom/io/wif_file.h>
+#include <loom/io/formats/image_file.h>
+#include <loom/io/formats/mesh_file.h>
+#include <loom/io/formats/wif_file.h>
 #include <loom/render/shape_data.h>
 
 #include "support/temp_dir.h"

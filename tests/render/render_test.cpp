@@ -6,8 +6,9 @@
 #include <loom/core/parallel.h>
 #include <loom/render/accel.h>
 #include <loom/render/camera.h>
-#include <loom/render/hair_ball.h>
 #include <loom/render/path_tracer.h>
+
+#include "support/hair_ball.h"
 
 namespace loom::render {
 namespace {

@@ -1,26 +1,29 @@
 # The only module (with apps) that reads and writes files and text.
 add_library(loom_io STATIC
-    capture_file.cpp  capture_file.h
-    circles_file.cpp  circles_file.h
-    curve_file.cpp    curve_file.h
-    exr_input.cpp     exr_input.h
-    fit_json.cpp      fit_json.h
-    image_file.cpp    image_file.h
-    json_read.cpp     json_read.h
-    mesh_file.cpp     mesh_file.h
-    patch_files.cpp   patch_files.h
-    scene_bsdfs.cpp   scene_bsdfs.h
-    scene_build.cpp   scene_build.h
-    scene_fabric.cpp  scene_fabric.h
-    scene_lights.cpp  scene_lights.h
-    scene_properties.cpp scene_properties.h
-    scene_sensor.cpp  scene_sensor.h
-    scene_shapes.cpp  scene_shapes.h
-    scene_xml.cpp     scene_xml.h
-    sim2d_json.cpp    sim2d_json.h
-    stb_input.cpp     stb_input.h
-    text_scan.cpp     text_scan.h
-    wif_file.cpp      wif_file.h
+    # Mitsuba scene XML: its IR, the parser and writer, and the build of a render scene
+    scene/scene_bsdfs.cpp        scene/scene_bsdfs.h
+    scene/scene_build.cpp        scene/scene_build.h
+    scene/scene_fabric.cpp       scene/scene_fabric.h
+    scene/scene_lights.cpp       scene/scene_lights.h
+    scene/scene_properties.cpp   scene/scene_properties.h
+    scene/scene_sensor.cpp       scene/scene_sensor.h
+    scene/scene_shapes.cpp       scene/scene_shapes.h
+    scene/scene_xml.cpp          scene/scene_xml.h
+    # Other programs' file formats: meshes, curves, images, WIF, circles
+    formats/circles_file.cpp     formats/circles_file.h
+    formats/curve_file.cpp       formats/curve_file.h
+    formats/exr_input.cpp        formats/exr_input.h
+    formats/image_file.cpp       formats/image_file.h
+    formats/mesh_file.cpp        formats/mesh_file.h
+    formats/stb_input.cpp        formats/stb_input.h
+    formats/text_scan.cpp        formats/text_scan.h
+    formats/wif_file.cpp         formats/wif_file.h
+    # Loom's own JSON documents, each schema's reader and writer in one file
+    schemas/capture_json.cpp     schemas/capture_json.h
+    schemas/fit_json.cpp         schemas/fit_json.h
+    schemas/json_read.cpp        schemas/json_read.h
+    schemas/patch_json.cpp       schemas/patch_json.h
+    schemas/sim2d_json.cpp       schemas/sim2d_json.h
 )
 target_link_libraries(loom_io PUBLIC loom_inverse loom_sim2d loom_fit loom_yarn loom_render
     loom_core nlohmann_json::nlohmann_json PRIVATE pugixml::pugixml loom_warnings)

@@ -6,7 +6,6 @@ add_library(loom_render STATIC
     embree_geometry.cpp embree_geometry.h
     fabric.cpp        fabric.h
     emitters.cpp      emitters.h
-    hair_ball.cpp     hair_ball.h
     hit_point.cpp     hit_point.h
                       image.h
     image_compare.cpp image_compare.h

@@ -1,0 +1,17 @@
+#pragma once
+
+// Internal to loom_io: the scene builder for bsdfs (materials). Not part of the
+// module's interface.
+
+#include <loom/io/scene/scene_xml.h>
+#include <loom/render/material.h>
+
+namespace loom::io::plugins {
+
+/// Every bsdf type but `twosided` (which SceneBuilder unwraps).
+render::Material build_bsdf(const SceneObject& bsdf);
+
+/// True for the fiber models, which only curve shapes can carry.
+bool is_fiber(const render::Material& m);
+
+}  // namespace loom::io::plugins
