@@ -8,6 +8,8 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -25,12 +27,62 @@ CliRun run(const std::string& args) {
     return loom::test::run_loom(args);
 }
 
+/// The subcommands main.cpp registers, in the order `loom --help` lists them.
+const std::vector<std::string> k_subcommands = {"fit",    "furnace", "invert", "predict",
+                                                "render", "sim2d",   "sim3d",  "weave"};
+
+/// The name and the description of each line of the "Subcommands:" section of \p help,
+/// in order.
+std::vector<std::pair<std::string, std::string>> listed_subcommands(
+    const std::string& help) {
+    std::vector<std::pair<std::string, std::string>> listed;
+    std::istringstream in(
+        help.substr(std::min(help.find("\nSubcommands:\n"), help.size())));
+    std::string line;
+    std::getline(in, line);  // the empty line before the heading
+    std::getline(in, line);  // the heading
+    while (std::getline(in, line) && !line.empty()) {
+        std::istringstream words(line);
+        std::string name, description;
+        words >> name >> std::ws;
+        std::getline(words, description);
+        listed.emplace_back(name, description);
+    }
+    return listed;
+}
+
+/// The whole of \p path.
+std::string file_text(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
 }  // namespace
 
 TEST(Cli, HelpListsTheSubcommands) {
-    CliRun r = run("--help");
-    EXPECT_EQ(r.exit_code, 0);
-    EXPECT_NE(r.out.find("furnace"), std::string::npos) << r.out;
+    const CliRun r = run("--help");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.rfind("Loom predicts how a woven fabric looks", 0), 0u) << r.out;
+    const auto listed = listed_subcommands(r.out);
+    std::vector<std::string> names;
+    for (const auto& entry : listed) names.push_back(entry.first);
+    EXPECT_EQ(names, k_subcommands) << r.out;
+
+    // Each one's own help opens with the description the list gives it, then its usage;
+    // and README.md or docs/ documents it as `loom <name>`.
+    std::string docs = file_text(std::filesystem::path(LOOM_SOURCE_DIR) / "README.md");
+    for (const auto& entry : std::filesystem::directory_iterator(
+             std::filesystem::path(LOOM_SOURCE_DIR) / "docs"))
+        if (entry.path().extension() == ".md") docs += file_text(entry.path());
+    for (const auto& [name, description] : listed) {
+        EXPECT_GT(description.size(), 20u) << name << ": " << description;
+        const CliRun own = run(name + " --help");
+        ASSERT_EQ(own.exit_code, 0) << name << ": " << own.err;
+        EXPECT_EQ(own.out.rfind(description + "\nUsage: loom " + name + " [OPTIONS]", 0),
+                  0u)
+            << own.out;
+        EXPECT_NE(docs.find("`loom " + name + "`"), std::string::npos) << name;
+    }
 }
 
 TEST(Cli, FurnacePrintsOneJsonObjectWithAlbedoAndStderr) {
