@@ -5,10 +5,13 @@ add_library(loom_io STATIC
     scene/scene_build.cpp        scene/scene_build.h
     scene/scene_fabric.cpp       scene/scene_fabric.h
     scene/scene_lights.cpp       scene/scene_lights.h
+    scene/scene_object.cpp       scene/scene_object.h
     scene/scene_properties.cpp   scene/scene_properties.h
     scene/scene_sensor.cpp       scene/scene_sensor.h
     scene/scene_shapes.cpp       scene/scene_shapes.h
-    scene/scene_xml.cpp          scene/scene_xml.h
+    scene/scene_xml.h
+    scene/scene_xml_parse.cpp
+    scene/scene_xml_write.cpp
     # Other programs' file formats: meshes, curves, images, WIF, circles
     formats/circles_file.cpp     formats/circles_file.h
     formats/curve_file.cpp       formats/curve_file.h
