@@ -13,6 +13,7 @@
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
 #include <loom/core/timer.h>
+#include <loom/io/formats/patch_export.h>
 #include <loom/io/formats/wif_file.h>
 #include <loom/io/schemas/patch_json.h>
 #include <loom/yarn/patch_plies.h>

@@ -18,6 +18,7 @@ add_library(loom_io STATIC
     formats/exr_input.cpp        formats/exr_input.h
     formats/image_file.cpp       formats/image_file.h
     formats/mesh_file.cpp        formats/mesh_file.h
+    formats/patch_export.cpp     formats/patch_export.h
     formats/stb_input.cpp        formats/stb_input.h
     formats/text_scan.cpp        formats/text_scan.h
     formats/wif_file.cpp         formats/wif_file.h

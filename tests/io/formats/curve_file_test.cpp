@@ -18,7 +18,7 @@
 
 #include <loom/core/error.h>
 #include <loom/io/formats/curve_file.h>
-#include <loom/io/schemas/patch_json.h>
+#include <loom/io/formats/patch_export.h>
 #include <loom/yarn/patch_plies.h>
 
 #include "support/temp_dir.h"

@@ -15,16 +15,13 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <loom/core/error.h>
 #include <loom/io/formats/curve_file.h>
 #include <loom/io/formats/mesh_file.h>
-#include <loom/io/formats/text_scan.h>
 #include <loom/io/scene/scene_properties.h>
 #include <loom/io/scene/scene_shapes.h>
-#include <loom/io/schemas/json_read.h>
 #include <loom/io/schemas/patch_json.h>
 #include <loom/math/frame.h>
 
@@ -225,53 +222,7 @@ CurveSet hair_file_shape(const SceneObject& s) {
     return curves;
 }
 
-/// The lattice vector \p key ("a" or "b") of a patch file.
-Eigen::Vector3d lattice_vector(const nlohmann::json& lattice, const char* key,
-                               const std::string& where) {
-    const auto v = field<std::array<double, 3>>(lattice, key, where);
-    for (double c : v) detail::bounded(c, fmt::format("{} {:g}", key, c), where);
-    return {v[0], v[1], v[2]};
-}
-
-/// The plies of yarn \p i (document \p yarn) of the patch file \p file.
-void read_patch_yarn(const nlohmann::json& yarn, std::size_t i, const std::string& file,
-                     PatchFile& out) {
-    const std::string where = fmt::format("{}: yarns[{}]", file, i);
-    const std::string role = field<std::string>(yarn, "role", where);
-    require(role == "warp" || role == "weft",
-            fmt::format("role '{}' must be warp or weft", role), where);
-    const auto plies = field<std::vector<nlohmann::json>>(yarn, "plies", where);
-    for (std::size_t j = 0; j < plies.size(); ++j) {
-        const std::string at = fmt::format("{}.plies[{}]", where, j);
-        PatchPly ply{
-            role == "warp", field<double>(plies[j], "radius", at),
-            field<std::vector<std::array<double, 3>>>(plies[j], "control_points", at)};
-        require(ply.radius > 0 && std::isfinite(ply.radius),
-                fmt::format("radius {} must be > 0", ply.radius), at);
-        detail::bounded(ply.radius, fmt::format("radius {:g}", ply.radius), at);
-        require(ply.control.size() >= 4, "a ply needs at least 4 control points", at);
-        for (std::size_t k = 0; k < ply.control.size(); ++k)
-            for (double c : ply.control[k])
-                detail::bounded(c, fmt::format("control_points[{}] {:g}", k, c), at);
-        out.plies.push_back(std::move(ply));
-    }
-}
-
 }  // namespace
-
-PatchFile read_patch_file(const std::filesystem::path& path) {
-    const std::string file = path.string();
-    const nlohmann::json doc = read_json_document(path, {"loom.patch/1"});
-    const auto lattice = field<nlohmann::json>(doc, "lattice", file);
-    PatchFile patch{lattice_vector(lattice, "a", file + ": lattice"),
-                    lattice_vector(lattice, "b", file + ": lattice"),
-                    {}};
-    const auto yarns = field<std::vector<nlohmann::json>>(doc, "yarns", file);
-    for (std::size_t i = 0; i < yarns.size(); ++i)
-        read_patch_yarn(yarns[i], i, file, patch);
-    require(!patch.plies.empty(), "the patch has no plies", file);
-    return patch;
-}
 
 std::array<CurveSet, 2> patch_shape(const SceneObject& s) {
     const int tiles_x = int_in(s, "tiles_x", 1, 1, k_max_tiles);

@@ -1,8 +1,16 @@
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
+#include <loom/core/error.h>
+#include <loom/io/formats/text_scan.h>
+#include <loom/io/schemas/json_read.h>
 #include <loom/io/schemas/patch_json.h>
 
 namespace loom::io {
@@ -13,6 +21,38 @@ namespace {
 
 ordered_json point(double x, double y, double z) {
     return ordered_json::array({x, y, z});
+}
+
+/// The lattice vector \p key ("a" or "b") of a patch file.
+Eigen::Vector3d lattice_vector(const nlohmann::json& lattice, const char* key,
+                               const std::string& where) {
+    const auto v = field<std::array<double, 3>>(lattice, key, where);
+    for (double c : v) detail::bounded(c, fmt::format("{} {:g}", key, c), where);
+    return {v[0], v[1], v[2]};
+}
+
+/// The plies of yarn \p i (document \p yarn) of the patch file \p file.
+void read_patch_yarn(const nlohmann::json& yarn, std::size_t i, const std::string& file,
+                     PatchFile& out) {
+    const std::string where = fmt::format("{}: yarns[{}]", file, i);
+    const std::string role = field<std::string>(yarn, "role", where);
+    require(role == "warp" || role == "weft",
+            fmt::format("role '{}' must be warp or weft", role), where);
+    const auto plies = field<std::vector<nlohmann::json>>(yarn, "plies", where);
+    for (std::size_t j = 0; j < plies.size(); ++j) {
+        const std::string at = fmt::format("{}.plies[{}]", where, j);
+        PatchPly ply{
+            role == "warp", field<double>(plies[j], "radius", at),
+            field<std::vector<std::array<double, 3>>>(plies[j], "control_points", at)};
+        require(ply.radius > 0 && std::isfinite(ply.radius),
+                fmt::format("radius {} must be > 0", ply.radius), at);
+        detail::bounded(ply.radius, fmt::format("radius {:g}", ply.radius), at);
+        require(ply.control.size() >= 4, "a ply needs at least 4 control points", at);
+        for (std::size_t k = 0; k < ply.control.size(); ++k)
+            for (double c : ply.control[k])
+                detail::bounded(c, fmt::format("control_points[{}] {:g}", k, c), at);
+        out.plies.push_back(std::move(ply));
+    }
 }
 
 }  // namespace
@@ -65,53 +105,18 @@ ordered_json patch_to_json(const yarn::Patch& patch,
         {"yarns", yarns}};
 }
 
-std::string mitsuba_curves(const std::vector<yarn::PliedYarn>& plies) {
-    std::string text;
-    for (const yarn::PliedYarn& y : plies)
-        for (const yarn::BsplineFit& f : y.plies) {
-            for (const yarn::Vec3d& c : f.control)
-                text += fmt::format("{:.9g} {:.9g} {:.9g} {:.9g}\n", c.x, c.y, c.z,
-                                    y.ply_radius);
-            text += "\n";
-        }
-    return text;
-}
-
-std::string tube_obj(const yarn::Patch& patch, int sides) {
-    std::string text = "# Loom patch preview: one tube per yarn centerline (mm)\n";
-    long base = 1;
-    for (std::size_t i = 0; i < patch.yarns.size(); ++i) {
-        const yarn::PatchYarn& y = patch.yarns[i];
-        text += fmt::format("g {}_{}\n", y.warp ? "warp" : "weft", y.thread);
-        const std::size_t n = y.points.size();
-        // Rings at every node and at the first node's copy one period on.
-        for (std::size_t k = 0; k <= n; ++k) {
-            Eigen::Vector3d q = k < n ? y.points[k] : y.points[0] + y.period;
-            Eigen::Vector3d next =
-                k + 1 < n ? y.points[k + 1] : y.points[(k + 1) % n] + y.period;
-            Eigen::Vector3d prev = k > 0 ? y.points[k - 1] : y.points[n - 1] - y.period;
-            if (k == n) prev = y.points[n - 1];
-            Eigen::Vector3d t = (next - prev).normalized();
-            Eigen::Vector3d u = t.cross(Eigen::Vector3d::UnitZ());
-            if (u.norm() < 1e-6) u = t.cross(Eigen::Vector3d::UnitX());
-            u.normalize();
-            Eigen::Vector3d v = t.cross(u);
-            for (int s = 0; s < sides; ++s) {
-                double a = 2 * Pi * s / sides;
-                Eigen::Vector3d r =
-                    q + y.half_width * std::cos(a) * u + y.half_height * std::sin(a) * v;
-                text += fmt::format("v {:.6g} {:.6g} {:.6g}\n", r.x(), r.y(), r.z());
-            }
-        }
-        for (std::size_t k = 0; k < n; ++k)
-            for (int s = 0; s < sides; ++s) {
-                long a = base + long(k) * sides + s,
-                     b = base + long(k) * sides + (s + 1) % sides;
-                text += fmt::format("f {} {} {} {}\n", a, b, b + sides, a + sides);
-            }
-        base += long(n + 1) * sides;
-    }
-    return text;
+PatchFile read_patch_file(const std::filesystem::path& path) {
+    const std::string file = path.string();
+    const nlohmann::json doc = read_json_document(path, {"loom.patch/1"});
+    const auto lattice = field<nlohmann::json>(doc, "lattice", file);
+    PatchFile patch{lattice_vector(lattice, "a", file + ": lattice"),
+                    lattice_vector(lattice, "b", file + ": lattice"),
+                    {}};
+    const auto yarns = field<std::vector<nlohmann::json>>(doc, "yarns", file);
+    for (std::size_t i = 0; i < yarns.size(); ++i)
+        read_patch_yarn(yarns[i], i, file, patch);
+    require(!patch.plies.empty(), "the patch has no plies", file);
+    return patch;
 }
 
 }  // namespace loom::io

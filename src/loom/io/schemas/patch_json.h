@@ -1,6 +1,8 @@
 #pragma once
 
-#include <string>
+#include <Eigen/Core>
+#include <array>
+#include <filesystem>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -20,12 +22,24 @@ nlohmann::ordered_json patch_to_json(const yarn::Patch& patch,
                                      const yarn::RelaxReport& report,
                                      const nlohmann::ordered_json& params);
 
-/// \brief Every ply as a Mitsuba 3 `bsplinecurve` text: one control point `x y z radius`
-/// per line, an empty line after each curve (Mitsuba 3's curve file format).
-std::string mitsuba_curves(const std::vector<yarn::PliedYarn>& plies);
+/// One ply of a loom.patch/1 file.
+struct PatchPly {
+    bool warp = true;
+    double radius = 0;
+    std::vector<std::array<double, 3>> control;
+};
 
-/// \brief A preview mesh (Wavefront OBJ): each yarn's centerline as an elliptical tube of
-/// its half-width and half-height, \p sides vertices around, one group per yarn.
-std::string tube_obj(const yarn::Patch& patch, int sides = 8);
+/// What the `patch` shape and the `fabric` bsdf read from a loom.patch/1 file.
+struct PatchFile {
+    Eigen::Vector3d a, b;  ///< lattice vectors
+    std::vector<PatchPly> plies;
+};
+
+/// \brief Reads the lattice and the plies of a loom.patch/1 file (what patch_to_json
+/// writes; the other fields are not read). Throws Error naming the file (and
+/// "yarns[i].plies[j]") for unreadable or malformed JSON, another schema, a missing or
+/// mistyped field, a role other than warp or weft, a radius that is not > 0, a ply of
+/// fewer than 4 control points, a number beyond 1e15 in magnitude, and no plies at all.
+PatchFile read_patch_file(const std::filesystem::path& path);
 
 }  // namespace loom::io
