@@ -18,25 +18,15 @@
 #include <loom/core/error.h>
 #include <loom/io/scene/scene_xml.h>
 
+#include "support/error_of.h"
 #include "support/temp_dir.h"
 
 namespace loom::io {
 namespace {
 
+using test::error_of;
 using test::TempDir;
 using ObjectPtr = std::shared_ptr<const SceneObject>;
-
-/// The Error that \p f throws; a test failure if it throws none.
-template <typename F>
-Error error_of(F f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e;
-    }
-    ADD_FAILURE() << "no Error thrown";
-    return Error("");
-}
 
 /// A scene whose \p body starts on line 2.
 std::string scene(const std::string& body) {

@@ -27,6 +27,7 @@
 #include <loom/render/camera.h>
 #include <loom/render/emitters.h>
 
+#include "support/error_of.h"
 #include "support/temp_dir.h"
 
 namespace loom::io {
@@ -34,6 +35,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test::error_of;
 using test::TempDir;
 using Pixel = Spectrum<float, 3>;
 
@@ -158,17 +160,6 @@ inverse::Capture test_capture() {
 
     c.photos = {front, side};
     return c;
-}
-
-template <typename F>
-Error error_of(F&& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e;
-    }
-    ADD_FAILURE() << "no Error thrown";
-    return Error("");
 }
 
 // ---------------------------------------------------------------------------------------
