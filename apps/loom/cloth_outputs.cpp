@@ -2,7 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include <loom/io/image_file.h>
+#include <loom/io/formats/image_file.h>
 #include <loom/render/image_compare.h>
 
 namespace loom::app {

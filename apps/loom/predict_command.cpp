@@ -14,10 +14,10 @@
 #include <loom/core/timer.h>
 #include <loom/inverse/invert.h>
 #include <loom/inverse/synthetic.h>
-#include <loom/io/capture_file.h>
-#include <loom/io/fit_json.h>
-#include <loom/io/patch_files.h>
-#include <loom/io/yarn_bsdfs.h>
+#include <loom/io/scene/yarn_bsdfs.h>
+#include <loom/io/schemas/capture_json.h>
+#include <loom/io/schemas/fit_json.h>
+#include <loom/io/schemas/patch_json.h>
 #include <loom/predict/predict.h>
 
 #include "cloth_outputs.h"

@@ -12,8 +12,9 @@
 #include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
-#include <loom/io/patch_files.h>
-#include <loom/io/wif_file.h>
+#include <loom/io/formats/patch_export.h>
+#include <loom/io/formats/wif_file.h>
+#include <loom/io/schemas/patch_json.h>
 #include <loom/yarn/weave.h>
 
 #include "arguments.h"

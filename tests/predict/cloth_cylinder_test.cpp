@@ -9,10 +9,10 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <loom/io/fit_json.h>
-#include <loom/io/patch_files.h>
-#include <loom/io/scene_build.h>
-#include <loom/io/yarn_bsdfs.h>
+#include <loom/io/scene/scene_build.h>
+#include <loom/io/scene/yarn_bsdfs.h>
+#include <loom/io/schemas/fit_json.h>
+#include <loom/io/schemas/patch_json.h>
 #include <loom/math/scalar.h>
 #include <loom/predict/cloth_cylinder.h>
 #include <loom/predict/predict.h>
