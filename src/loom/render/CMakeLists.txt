@@ -3,6 +3,7 @@ add_library(loom_render STATIC
     bitmap_text.cpp   bitmap_text.h
     camera.cpp        camera.h
     curve_split.cpp   curve_split.h
+    direct_lighting.cpp direct_lighting.h
     embree_geometry.cpp embree_geometry.h
     fabric.cpp        fabric.h
     emitters.cpp      emitters.h
@@ -13,9 +14,11 @@ add_library(loom_render STATIC
     light.cpp         light.h
     material.cpp      material.h
     path_tracer.cpp   path_tracer.h
+    pixel_loop.cpp    pixel_loop.h
                       scene.h
                       shape_data.h
     surface_bsdf.cpp  surface_bsdf.h
+    two_scale_walk.cpp two_scale_walk.h
 )
 target_link_libraries(loom_render PUBLIC loom_fiber loom_yarn loom_math loom_core
     PRIVATE embree loom_warnings)

@@ -2,20 +2,15 @@
 
 #include <atomic>
 #include <cstdint>
-#include <memory>
 #include <optional>
 
 #include <loom/core/rng.h>
-#include <loom/render/accel.h>
-#include <loom/render/emitters.h>
-#include <loom/render/fabric.h>
+#include <loom/render/direct_lighting.h>
 #include <loom/render/image.h>
 #include <loom/render/scene.h>
+#include <loom/render/two_scale_walk.h>
 
 namespace loom::render {
-
-struct HitPoint;
-struct MicroState;
 
 /// \brief Unidirectional path tracing with next-event estimation and multiple importance
 /// sampling (power heuristic) of emitter and material sampling, Russian roulette from
@@ -24,33 +19,21 @@ struct MicroState;
 /// fiber through it (TT, shadow rays towards the far side) start past its far wall,
 /// which no offset along the normal achieves on thin fibers.
 ///
-/// Two-scale fabrics (Shape::fabric, supplement sec. 3): a path reaching the macro mesh
-/// enters patch space through the tangent frame of the mesh's UVs (x along dp/du, z the
-/// normal) at the slab's face on its side, is traced through the infinitely repeated
-/// patch (MicroPatch) with the fiber materials and next-event estimation at every micro
-/// vertex, and returns to the macro path, from the macro hit point, when it leaves the
-/// slab through its top or bottom. Shadow rays from a micro vertex test the patch until
-/// they leave the slab, then the macro scene from the macro hit point; lights are
-/// sampled from the macro hit point. The macro surface is flat at the patch's scale (its
-/// curvature enters through the frame of each hit only).
+/// The path's vertices come from a TwoScaleWalk (two-scale fabrics, supplement sec. 3:
+/// next-event estimation at every micro vertex, lights sampled from the macro hit
+/// point), its light from DirectLighting; render() drives it over the pixels.
 class PathTracer {
 public:
+    /// Throws Error for the scenes TwoScaleWalk and Emitters reject.
     explicit PathTracer(const Scene& scene);
 
     /// Radiance arriving at \p o from direction -\p d.
     RGB radiance(Point3f o, Vec3f d, Rng& rng) const;
-    const Scene& scene() const { return m_scene; }
+    const Scene& scene() const { return m_walk.scene(); }
 
 private:
-    /// True if nothing blocks the way from \p v along \p w for \p distance (the yarns
-    /// of the fabric first when \p micro is set).
-    bool visible(const HitPoint& v, const std::optional<MicroState>& micro,
-                 const Vec3f& w, float distance) const;
-
-    const Scene& m_scene;
-    Accel m_accel;
-    Emitters m_emitters;
-    std::vector<std::unique_ptr<MicroPatch>> m_patches;  ///< per Scene::fabrics
+    TwoScaleWalk m_walk;
+    DirectLighting m_lights;
 };
 
 /// Settings of one image render.
