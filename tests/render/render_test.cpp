@@ -43,26 +43,34 @@ struct PixelStats {
     double mean = 0, worst = 0;
     int count = 0;
 };
-PixelStats over_sphere(const Image& img, const Scene& s, float r, double expected) {
-    Camera cam(s.camera);
-    PixelStats st;
-    for (int y = 0; y < img.height; ++y)
-        for (int x = 0; x < img.width; ++x) {
+/// Calls \p f(x, y, o, d) with the ray o + t d through the centre of every pixel of
+/// \p s's camera.
+template <typename F>
+void for_each_centre_ray(const Scene& s, const F& f) {
+    const Camera cam(s.camera);
+    for (int y = 0; y < s.camera.height; ++y)
+        for (int x = 0; x < s.camera.width; ++x) {
             Point3f o;
             Vec3f d;
             cam.generate({float(x) + 0.5f, float(y) + 0.5f}, &o, &d);
-            // Distance of the ray from the centre, with a margin for the pixel's extent.
-            const Vec3f oc = o - Point3f(0, 0, 0);
-            const float b = dot(oc, d);
-            const float dist = std::sqrt(std::max(0.0f, length_squared(oc) - b * b));
-            if (dist > r - 1.5f * 2 * 4 * std::tan(float(Pi) / 12) / float(img.width))
-                continue;
-            for (int c = 0; c < 3; ++c) {
-                st.mean += img(x, y)[c];
-                st.worst = std::max(st.worst, std::abs(img(x, y)[c] - expected));
-            }
-            ++st.count;
+            f(x, y, o, d);
         }
+}
+
+PixelStats over_sphere(const Image& img, const Scene& s, float r, double expected) {
+    PixelStats st;
+    for_each_centre_ray(s, [&](int x, int y, const Point3f& o, const Vec3f& d) {
+        // Distance of the ray from the centre, with a margin for the pixel's extent.
+        const Vec3f oc = o - Point3f(0, 0, 0);
+        const float b = dot(oc, d);
+        const float dist = std::sqrt(std::max(0.0f, length_squared(oc) - b * b));
+        if (dist > r - 1.5f * 2 * 4 * std::tan(float(Pi) / 12) / float(img.width)) return;
+        for (int c = 0; c < 3; ++c) {
+            st.mean += img(x, y)[c];
+            st.worst = std::max(st.worst, std::abs(img(x, y)[c] - expected));
+        }
+        ++st.count;
+    });
     st.mean /= std::max(1, 3 * st.count);
     return st;
 }
@@ -194,27 +202,30 @@ TEST(PathTracer, MirrorAndRoughConductorSpheresShowTheirAlbedo) {
     Scene s = sphere_scene(rough);
     s.spp = 256;
     const Image img = render(s, {.seed = 1, .progress = false}).image;
-    Camera cam(s.camera);
     double rendered = 0, expected = 0;
     int count = 0;
-    for (int y = 0; y < img.height; ++y)
-        for (int x = 0; x < img.width; ++x) {
-            Point3f o;
-            Vec3f d;
-            cam.generate({float(x) + 0.5f, float(y) + 0.5f}, &o, &d);
-            const Vec3f oc = o - Point3f(0, 0, 0);
-            const float b = dot(oc, d), c2 = length_squared(oc) - 1;
-            const float disc = b * b - c2;
-            if (disc < 0.2f) continue;  // well inside the silhouette
-            const Point3f p = o + d * (-b - std::sqrt(disc));
-            const float mu = -dot(d, p - Point3f(0, 0, 0));
-            rendered += img(x, y)[0];
-            expected += conductor_albedo(rough, mu);
-            ++count;
-        }
+    for_each_centre_ray(s, [&](int x, int y, const Point3f& o, const Vec3f& d) {
+        const Vec3f oc = o - Point3f(0, 0, 0);
+        const float b = dot(oc, d), c2 = length_squared(oc) - 1;
+        const float disc = b * b - c2;
+        if (disc < 0.2f) return;  // well inside the silhouette
+        const Point3f p = o + d * (-b - std::sqrt(disc));
+        const float mu = -dot(d, p - Point3f(0, 0, 0));
+        rendered += img(x, y)[0];
+        expected += conductor_albedo(rough, mu);
+        ++count;
+    });
     ASSERT_GT(count, 100);
     EXPECT_NEAR(rendered / count, expected / count, 0.01 * expected / count);
     EXPECT_LT(expected / count, 0.95);  // the loss is real, not a rounding
+}
+
+/// The square [-r, r]^2 in the plane z = 0, facing +z.
+TriangleMesh floor_square(float r) {
+    TriangleMesh m;
+    m.positions = {{-r, -r, 0}, {r, -r, 0}, {r, r, 0}, {-r, r, 0}};
+    m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    return m;
 }
 
 // A Lambertian square facing a point light: L = (rho / pi) I cos / d^2 at its centre.
@@ -223,10 +234,7 @@ TEST(PathTracer, DiffusePlaneUnderAPointLightMatchesTheInverseSquareLaw) {
     s.camera = camera_at(4, 9, 2);
     s.spp = 16;
     s.materials.push_back(Diffuse{RGB(0.8f)});
-    TriangleMesh quad;
-    quad.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
-    quad.triangles = {{0, 1, 2}, {0, 2, 3}};
-    s.shapes.push_back({quad, 0, RGB(0)});
+    s.shapes.push_back({floor_square(1), 0, RGB(0)});
     s.lights.push_back(PointLight{{0, 0, 2}, RGB(3)});
     s.max_depth = 2;
     RenderResult r = render(s, {.progress = false});
@@ -242,10 +250,7 @@ TEST(PathTracer, AreaLightIlluminatesAPlaneAsTheFormFactorSays) {
     s.spp = 4096;
     s.max_depth = 2;
     s.materials.push_back(Diffuse{RGB(1.0f)});
-    TriangleMesh floor;
-    floor.positions = {{-5, -5, 0}, {5, -5, 0}, {5, 5, 0}, {-5, 5, 0}};
-    floor.triangles = {{0, 1, 2}, {0, 2, 3}};
-    s.shapes.push_back({floor, 0, RGB(0)});
+    s.shapes.push_back({floor_square(5), 0, RGB(0)});
     // A disc-like small square light of side 0.2 facing down at height 1 -- pointing -z.
     TriangleMesh light;
     light.positions = {

@@ -120,7 +120,6 @@ PathVertex TwoScaleWalk::next(WalkRay& ray) const {
             v.kind = PathVertex::Kind::Surface;
             v.material = &m_scene.materials[std::size_t(shape.material)];
             v.shape = hit->shape;
-            v.hit = *hit;
             return v;
         }
         // Into patch space at the slab's face on the ray's side.

@@ -48,8 +48,6 @@ struct PathVertex {
     HitPoint point;
     const Material* material = nullptr;  ///< Surface and Yarn
     int shape = -1;                      ///< Surface: the shape hit
-    Hit hit;                             ///< Surface: the macro hit
-    bool found() const { return kind == Kind::Surface || kind == Kind::Yarn; }
 };
 
 /// \brief The two-scale traversal of a scene (supplement sec. 3): the macro scene's
