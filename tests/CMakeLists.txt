@@ -27,7 +27,7 @@ loom_test_suite(math_tests LABEL fast
 loom_test_suite(fiber_tests LABEL fast
     SOURCES fiber/chiang_derivative_test.cpp fiber/chiang_sampling_test.cpp
             fiber/chiang_test.cpp fiber/fiber_frame_test.cpp fiber/furnace_test.cpp
-            fiber/thread_derivative_test.cpp fiber/thread_sampling_test.cpp
+            fiber/parameters_test.cpp fiber/thread_derivative_test.cpp fiber/thread_sampling_test.cpp
             fiber/thread_test.cpp
     LIBS loom_fiber)
 
@@ -63,7 +63,7 @@ loom_test_suite(inverse_tests LABEL fast
 
 loom_test_suite(io_tests LABEL fast
     SOURCES io/capture_file_test.cpp io/circles_file_test.cpp io/curve_file_test.cpp
-            io/fit_json_test.cpp io/fuzz_regression_test.cpp io/image_file_test.cpp
+            io/fiber_models_test.cpp io/fit_json_test.cpp io/fuzz_regression_test.cpp io/image_file_test.cpp
             io/mesh_file_test.cpp io/scene_build_test.cpp io/scene_xml_test.cpp
             io/sim2d_json_test.cpp io/sim2d_read_test.cpp io/wif_file_test.cpp
     LIBS loom_io OpenEXR::OpenEXR)

@@ -13,7 +13,7 @@
 #include <loom/core/rng.h>
 #include <loom/core/timer.h>
 #include <loom/fiber/furnace.h>
-#include <loom/io/fit_json.h>
+#include <loom/io/fiber_models.h>
 
 #include "arguments.h"
 #include "commands.h"
@@ -21,6 +21,9 @@
 namespace loom::app {
 
 namespace {
+
+using ChiangIo = io::FiberModelIo<fiber::ChiangBcsdf<Float, 3>>;
+using ThreadIo = io::FiberModelIo<fiber::ThreadBcsdf<Float, 3>>;
 
 struct FurnaceArgs {
     std::string model = "chiang";
@@ -57,15 +60,6 @@ nlohmann::ordered_json to_json(const RGB& c) {
     return {shortest(c[0]), shortest(c[1]), shortest(c[2])};
 }
 
-nlohmann::ordered_json params_json(const fiber::ChiangParams<Float, 3>& p) {
-    return {{"model", "chiang"},
-            {"eta", shortest(p.eta)},
-            {"sigma_a", to_json(p.sigma_a)},
-            {"beta_m", shortest(p.beta_m)},
-            {"beta_n", shortest(p.beta_n)},
-            {"alpha_deg", shortest(p.alpha)}};
-}
-
 fiber::FurnaceOptions furnace_options(const FurnaceArgs& a) {
     fiber::FurnaceOptions o;
     o.theta_o_deg = a.theta_o;
@@ -87,16 +81,15 @@ void emit(const nlohmann::ordered_json& j, const std::string& out) {
 /// One model, one theta_o: the JSON object {"albedo": [r,g,b], "stderr": [r,g,b], ...}.
 void run_single(const FurnaceArgs& a) {
     nlohmann::ordered_json params;
-    fiber::Bcsdf model = fiber::ChiangBcsdf<Float, 3>(fiber::ChiangParams<Float, 3>{});
-    if (a.thread.empty()) {
-        auto p = chiang_params(a, a.beta_m, a.beta_n);
-        model = fiber::ChiangBcsdf<Float, 3>(p);
-        params = params_json(p);
-    } else {
-        model = fiber::ThreadBcsdf<Float, 3>(
-            fiber::cast_params<Float>(io::read_thread_file(a.thread)));
-        params = {{"model", "thread"}, {"file", a.thread}};
-    }
+    const fiber::Bcsdf model = [&] {
+        if (!a.thread.empty()) {
+            params = {{"model", fiber::ThreadBcsdf<Float, 3>::name}, {"file", a.thread}};
+            return fiber::make_bcsdf(ThreadIo::read_file(a.thread));
+        }
+        const fiber::ChiangParams<Float, 3> p = chiang_params(a, a.beta_m, a.beta_n);
+        params = ChiangIo::to_json(p);
+        return fiber::make_bcsdf(p);
+    }();
     fiber::FurnaceResult r = fiber::directional_albedo(model, furnace_options(a));
     emit({{"schema", "loom.furnace/1"},
           {"albedo", to_json(r.albedo)},
@@ -114,8 +107,8 @@ void run_single(const FurnaceArgs& a) {
 /// throws Error (after the report) when it does by more than 4 standard errors.
 void run_thread_sweep(const FurnaceArgs& a) {
     const fiber::ThreadParams<Float, 3> params =
-        fiber::cast_params<Float>(io::read_thread_file(a.thread));
-    const fiber::Bcsdf model = fiber::ThreadBcsdf<Float, 3>(params);
+        fiber::cast_params<Float>(ThreadIo::read_file(a.thread));
+    const fiber::Bcsdf model = fiber::make_bcsdf(params);
     const std::vector<double> thetas = {0, 15, 30, 45, 60, 75, 85, 89};
     Timer timer;
     std::printf(
@@ -166,7 +159,7 @@ void write_sweep_json(const FurnaceArgs& a, const fiber::ChiangParams<Float, 3>&
                         {"uniform", to_json(c.uniform.albedo)},
                         {"uniform_stderr", to_json(c.uniform.std_error)}});
     emit({{"schema", "loom.furnace-sweep/1"},
-          {"params", params_json(first)},
+          {"params", ChiangIo::to_json(first)},
           {"theta_o_deg", a.theta_o},
           {"samples", a.samples},
           {"seed", a.seed},
@@ -185,7 +178,7 @@ void run_sweep(const FurnaceArgs& a) {
     auto first = chiang_params(a, betas[0], betas[0]);
     for (double bm : betas)
         for (double bn : betas) {
-            fiber::Bcsdf model = fiber::ChiangBcsdf<Float, 3>(chiang_params(a, bm, bn));
+            fiber::Bcsdf model = fiber::make_bcsdf(chiang_params(a, bm, bn));
             fiber::FurnaceOptions o = furnace_options(a);
             o.seed = Rng::splitmix64(a.seed) + cells.size();
             o.estimator = fiber::FurnaceEstimator::Sampled;

@@ -1,5 +1,7 @@
 #include <cmath>
+#include <map>
 #include <numeric>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -156,6 +158,35 @@ TEST(Models, Sim3dCurvesFactorIntoLongitudinalAndAzimuthalParts) {
         if (row > best) best = row, best_t = t;
     }
     EXPECT_NEAR(-90 + (best_t + 0.5) * 4, -30, 4.0);
+}
+
+// thread_params() puts each fitted value where its name says (fiber/thread.h's names,
+// sigma_a grey in every channel), whatever the model's order of parameters.
+TEST(Models, ThreadParametersGoWhereTheirNamesSay) {
+    for (const AzimuthalModel& m :
+         {make_model(ModelKind::Thread, false, {30}),
+          make_model(ModelKind::Thread, true, {0, 40}), make_3d_model(false, {20}, 18)}) {
+        const std::vector<double> x = probe_values(m);
+        const fiber::ThreadParams<double, 3> t = m.thread_params(x, 0.27);
+        const fiber::ScaleForm form =
+            m.joint() ? fiber::ScaleForm::Eq5 : fiber::ScaleForm::Constant;
+        EXPECT_EQ(t.scale.form, form);
+        EXPECT_EQ(t.eta, 1.55);
+        std::map<std::string, double> by_name;
+        for (size_t i = 0; i < x.size(); ++i) by_name[m.parameters()[i].name] = x[i];
+        const Spectrum<double, 3> grey(by_name.at("sigma_a"));
+        EXPECT_EQ(t.sigma_a, grey);
+        fiber::ThreadParams<double, 3> copy = t;
+        fiber::for_each_free_param(copy, [&](const fiber::ParamInfo& p, double value) {
+            const auto fitted = by_name.find(std::string(p.name));
+            if (fitted != by_name.end())
+                EXPECT_EQ(value, fitted->second) << p.name;
+            else if (p.name.starts_with("alpha_"))
+                EXPECT_EQ(value, 0.27) << p.name;  // not fitted by azimuthal targets
+            else
+                EXPECT_TRUE(p.name.starts_with("sigma_a_")) << p.name;
+        });
+    }
 }
 
 TEST(Models, Sim3dGradientsMatchFiniteDifferences) {

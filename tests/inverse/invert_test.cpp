@@ -1,4 +1,6 @@
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -117,6 +119,36 @@ TEST(Invert, StopKeepsTheBestParameters) {
     EXPECT_EQ(r.iterations, 20);
     EXPECT_LE(r.loss, r.losses.front());
     EXPECT_EQ(parameter_names().size(), 12u);
+}
+
+// The first evaluation of an inversion is at its initial parameters: every named
+// parameter goes through the packed vector (and the attenuated lambdas through their
+// absorption factor) back to its own field.
+TEST(Invert, TheFirstEvaluationIsAtTheInitialParameters) {
+    const Capture c = synthetic_capture(truth(), 8, 2);
+    fiber::ThreadParams<double, 3> eq5 = truth();
+    eq5.scale.form = fiber::ScaleForm::Eq5;
+    eq5.scale.r0a = -0.3, eq5.scale.r0b = 0.2, eq5.scale.r0c = 0.25, eq5.scale.r1a = 0.5;
+    eq5.scale.r2a = 0.4, eq5.scale.r2b = 6, eq5.scale.r2c = 0.05;
+    for (const fiber::ThreadParams<double, 3>& initial : {truth(), eq5}) {
+        InvertOptions options;
+        options.stages = {{0, 2, 1}};
+        options.vertices = 1;
+        options.initial = initial;
+        options.scale = initial.scale.form;
+        std::vector<fiber::ThreadParams<double, 3>> evaluated;
+        options.progress = [&](const InvertStep& step) {
+            evaluated.push_back(step.params);
+        };
+        invert(c, options);
+        ASSERT_FALSE(evaluated.empty());
+        const std::vector<double> want = fiber::pack(initial),
+                                  got = fiber::pack(evaluated.front());
+        const std::vector<std::string> names = parameter_names(initial.scale.form);
+        ASSERT_EQ(got.size(), names.size());
+        for (std::size_t i = 0; i < names.size(); ++i)
+            EXPECT_NEAR(got[i], want[i], 1e-9) << names[i];
+    }
 }
 
 // With eq. 5's scale factors the inversion moves their seven coefficients instead of the

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <string>
+#include <type_traits>
+#include <utility>
 #include <variant>
 
 #include <loom/fiber/chiang.h>
@@ -8,10 +11,43 @@
 namespace loom::fiber {
 
 /// \brief The closed list of fiber-level scattering models a renderer or an analysis can
-/// hold, in RGB at Loom's Float precision. To add a model, add it here; the dispatchers
-/// below then cover it (lajolla's std::variant pattern).
+/// hold, in RGB at Loom's Float precision (lajolla's std::variant pattern). To add a
+/// model: its header (the class with its `name`, its parameters with for_each_param,
+/// cast_params and ModelOf), its alternative here, and its io entry (FiberModelIo in
+/// io/fiber_models.h); the dispatchers below, the scene builder, the messages that list
+/// the models and the generic inversion code then cover it.
 using Bcsdf = std::variant<ChiangBcsdf<Float, 3>, ThreadBcsdf<Float, 3>>;
 using BcsdfSampleRgb = BcsdfSample<Float, 3>;
+
+/// \brief Calls \p f(std::type_identity<M>{}) for every model M of Bcsdf, in its order:
+/// what generic code (the io registry, messages that list the models) iterates over.
+template <typename F>
+constexpr void for_each_model(F&& f) {
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+        (f(std::type_identity<std::variant_alternative_t<I, Bcsdf>>{}), ...);
+    }
+    (std::make_index_sequence<std::variant_size_v<Bcsdf>>{});
+}
+
+/// The models' names for a message: "hair or thread" ("a, b or c" for three).
+inline std::string model_names() {
+    std::string out;
+    std::size_t i = 0;
+    for_each_model([&](auto model) {
+        if (i > 0) out += i + 1 < std::variant_size_v<Bcsdf> ? ", " : " or ";
+        out += decltype(model)::type::name;
+        ++i;
+    });
+    return out;
+}
+
+/// \brief The model that \p params (any scalar type) builds, at Float precision. Throws
+/// loom::Error naming the first parameter out of range.
+template <typename P>
+Bcsdf make_bcsdf(const P& params) {
+    const auto p = cast_params<Float>(params);
+    return model_of_t<std::remove_const_t<decltype(p)>>(p);
+}
 
 /// The projected BCSDF of \p model (see ChiangBcsdf::eval for the meaning).
 inline RGB eval(const Bcsdf& model, Float h, const Vec3f& wo, const Vec3f& wi) {

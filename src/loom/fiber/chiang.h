@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 #include <span>
+#include <string_view>
 #include <tuple>
 
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 #include <loom/fiber/fiber_frame.h>
 #include <loom/fiber/lobes.h>
 #include <loom/fiber/outgoing_direction.h>
+#include <loom/fiber/parameters.h>
 #include <loom/math/fresnel.h>
 #include <loom/math/sampling.h>
 #include <loom/math/spectrum.h>
@@ -24,12 +26,37 @@ namespace loom::fiber {
 /// radius.
 template <typename T, int N>
 struct ChiangParams {
+    using Scalar = T;
     T eta = T(1.55);               ///< index of refraction of the fiber
     Spectrum<T, N> sigma_a{T(0)};  ///< absorption coefficient, per unit radius
     T beta_m = T(0.3);             ///< longitudinal roughness in [0.01, 1]
     T beta_n = T(0.3);             ///< azimuthal roughness in [0.01, 1]
     T alpha = T(2);                ///< cuticle scale tilt, degrees
 };
+
+/// \brief Visits the fiber's parameters as \p f(ParamInfo, value) (parameters.h): eta
+/// (fixed), sigma_a per channel, beta_m, beta_n, alpha. The bounds are ChiangBcsdf's
+/// ranges, sigma_a's cut to the thread's (for_each_param of ThreadParams).
+template <typename T, int N, typename F>
+constexpr void for_each_param(ChiangParams<T, N>& c, F&& f) {
+    f(ParamInfo{"eta", 1.0001, 4, 0.05, ParamFlags::Fixed}, c.eta);
+    for (int i = 0; i < N; ++i) f(ParamInfo{sigma_a_name<N>(i), 0, 30}, c.sigma_a[i]);
+    f(ParamInfo{"beta_m", 0.01, 1}, c.beta_m);
+    f(ParamInfo{"beta_n", 0.01, 1}, c.beta_n);
+    f(ParamInfo{"alpha", -45, 45}, c.alpha);
+}
+
+/// The same fiber in another scalar type.
+template <typename U, typename T, int N>
+ChiangParams<U, N> cast_params(const ChiangParams<T, N>& c) {
+    ChiangParams<U, N> u;
+    u.eta = U(c.eta);
+    for (int i = 0; i < N; ++i) u.sigma_a[i] = U(c.sigma_a[i]);
+    u.beta_m = U(c.beta_m);
+    u.beta_n = U(c.beta_n);
+    u.alpha = U(c.alpha);
+    return u;
+}
 
 /// \brief The hair/fiber BCSDF of Chiang, Bitterli, Tappan and Burley 2016 ("A Practical
 /// and Controllable Hair and Fur Model for Production Path Tracing", CGF 35(2)), with the
@@ -56,6 +83,8 @@ struct ChiangParams {
 template <typename T, int N = 3>
 class ChiangBcsdf {
 public:
+    static constexpr std::string_view name =
+        "hair";  ///< its scene-XML plugin (Mitsuba's)
     using Spec = Spectrum<T, N>;
     static constexpr int p_max = 3;
     using Attenuation = std::array<Spec, p_max + 1>;
@@ -201,6 +230,11 @@ private:
     std::array<LongitudinalLobe<T>, p_max + 1> m_longitudinal;
     TrimmedLogistic<T> m_azimuthal{T(azimuthal_scale(m_params.beta_n))};
     std::array<T, 3> m_sin_2k_alpha, m_cos_2k_alpha;
+};
+
+template <typename T, int N>
+struct ModelOf<ChiangParams<T, N>> {
+    using type = ChiangBcsdf<T, N>;
 };
 
 /// \brief sigma_a (per unit radius) of a fiber with eumelanin and pheomelanin

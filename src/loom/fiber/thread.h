@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 #include <span>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -13,6 +14,7 @@
 #include <loom/fiber/fiber_frame.h>
 #include <loom/fiber/lobes.h>
 #include <loom/fiber/outgoing_direction.h>
+#include <loom/fiber/parameters.h>
 #include <loom/math/sampling.h>
 #include <loom/math/spectrum.h>
 
@@ -54,12 +56,44 @@ struct ScaleFactors {
 /// Parameters of a thread BCSDF (ThreadBcsdf). Lengths in units of the thread radius.
 template <typename T, int N>
 struct ThreadParams {
+    using Scalar = T;
     T eta = T(1.55);               ///< fiber index: places the lobes and the chord
     Spectrum<T, N> sigma_a{T(0)};  ///< effective absorption, per unit thread radius
     std::array<T, 3> beta_m{T(0.3), T(0.3), T(0.3)};  ///< alpha_p: longitudinal roughness
     std::array<T, 3> beta_n{T(0.3), T(0.3), T(0.3)};  ///< beta_p: azimuthal roughness
     ScaleFactors<T> scale;
 };
+
+/// \brief Visits the thread's parameters as \p f(ParamInfo, value) (parameters.h): eta
+/// (fixed), sigma_a per channel, alpha_0..2, beta_0..2, then the scale factors of the
+/// form \p t holds: lambda_0..2 (1 and 2 attenuated) or eq. 5's r0a r0b r0c r1a r2a r2b
+/// r2c. The bounds are the box the inversion searches, inside what ThreadBcsdf accepts.
+template <typename T, int N, typename F>
+constexpr void for_each_param(ThreadParams<T, N>& t, F&& f) {
+    constexpr std::string_view alpha[3] = {"alpha_0", "alpha_1", "alpha_2"};
+    constexpr std::string_view beta[3] = {"beta_0", "beta_1", "beta_2"};
+    constexpr std::string_view lambda[3] = {"lambda_0", "lambda_1", "lambda_2"};
+    f(ParamInfo{"eta", 1.0001, 4, 0.05, ParamFlags::Fixed}, t.eta);
+    for (int i = 0; i < N; ++i) f(ParamInfo{sigma_a_name<N>(i), 0, 30}, t.sigma_a[i]);
+    for (std::size_t p = 0; p < 3; ++p) f(ParamInfo{alpha[p], 0.01, 1}, t.beta_m[p]);
+    for (std::size_t p = 0; p < 3; ++p) f(ParamInfo{beta[p], 0.01, 1}, t.beta_n[p]);
+    ScaleFactors<T>& s = t.scale;
+    if (s.form == ScaleForm::Constant) {
+        for (std::size_t p = 0; p < 3; ++p)
+            f(ParamInfo{lambda[p], 0, 1, 0.05,
+                        p == 0 ? ParamFlags::None : ParamFlags::Attenuated},
+              s.lambda[p]);
+        return;
+    }
+    // Bounds that keep r2a cos + r2b >= 0.1 for every cos in [0, 1].
+    f(ParamInfo{"r0a", -2, 2, 0.02}, s.r0a);
+    f(ParamInfo{"r0b", -2, 2, 0.02}, s.r0b);
+    f(ParamInfo{"r0c", -1, 1, 0.02}, s.r0c);
+    f(ParamInfo{"r1a", 0, 2}, s.r1a);
+    f(ParamInfo{"r2a", -0.9, 100}, s.r2a);
+    f(ParamInfo{"r2b", 1, 100}, s.r2b);
+    f(ParamInfo{"r2c", -1, 1, 0.02}, s.r2c);
+}
 
 /// The same thread in another scalar type (the fits run in double, renderers in Float).
 template <typename U, typename T, int N>
@@ -107,6 +141,7 @@ ThreadParams<U, N> cast_params(const ThreadParams<T, N>& t) {
 template <typename T, int N = 3>
 class ThreadBcsdf {
 public:
+    static constexpr std::string_view name = "thread";  ///< its scene-XML plugin
     using Spec = Spectrum<T, N>;
     static constexpr int lobes = 3;
     using Attenuation = std::array<Spec, lobes>;
@@ -258,6 +293,11 @@ private:
     std::array<LongitudinalLobe<T>, lobes> m_longitudinal;
     std::array<TrimmedLogistic<T>, lobes> m_azimuthal{
         TrimmedLogistic<T>(T(1)), TrimmedLogistic<T>(T(1)), TrimmedLogistic<T>(T(1))};
+};
+
+template <typename T, int N>
+struct ModelOf<ThreadParams<T, N>> {
+    using type = ThreadBcsdf<T, N>;
 };
 
 }  // namespace loom::fiber

@@ -122,23 +122,13 @@ fiber::ThreadParams<double, 3> AzimuthalModel::thread_params(std::span<const dou
                                                              double beta_m) const {
     require(m_kind == ModelKind::Thread, "only the thread model is a thread BCSDF",
             "fit");
-    LOOM_DCHECK(x.size() == m_parameters.size());
+    const fiber::ThreadParams<double, 1> fitted = thread_at(x);
     fiber::ThreadParams<double, 3> t;
-    const int nl = m_joint ? 7 : 3;
-    if (m_joint) {
-        t.scale.form = fiber::ScaleForm::Eq5;
-        t.scale.r0a = x[0], t.scale.r0b = x[1], t.scale.r0c = x[2], t.scale.r1a = x[3];
-        t.scale.r2a = x[4], t.scale.r2b = x[5], t.scale.r2c = x[6];
-    } else {
-        t.scale.form = fiber::ScaleForm::Constant;
-        t.scale.lambda = {x[0], x[1], x[2]};
-    }
-    for (int p = 0; p < 3; ++p) {
-        t.beta_n[p] = x[nl + p];
-        t.beta_m[p] = m_theta_bins > 0 ? x[nl + 4 + p] : beta_m;
-    }
-    t.sigma_a = Spectrum<double, 3>(x[nl + 3]);
-    t.eta = m_geometries.front().eta;
+    t.eta = fitted.eta;
+    t.sigma_a = Spectrum<double, 3>(fitted.sigma_a[0]);
+    t.beta_m = m_theta_bins > 0 ? fitted.beta_m : std::array{beta_m, beta_m, beta_m};
+    t.beta_n = fitted.beta_n;
+    t.scale = fitted.scale;
     return t;
 }
 

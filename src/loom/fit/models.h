@@ -98,9 +98,13 @@ private:
         return r;
     }
 
+    /// \brief The thread at fitted values \p x (Thread model only), set by the
+    /// parameters' names (fiber/thread.h's, sigma_a grey); the rest at their defaults.
+    template <typename T>
+    fiber::ThreadParams<T, 1> thread_at(std::span<const T> x) const;
     /// The thread's three lobes' curves (dphi order, bin masses).
     template <typename T>
-    std::array<std::vector<T>, 3> thread_lobes(std::span<const T> x,
+    std::array<std::vector<T>, 3> thread_lobes(const fiber::ThreadParams<T, 1>& t,
                                                const AzimuthalGeometry& g) const;
     /// Lobe p's longitudinal distribution averaged over each theta_o bin, per radian.
     template <typename T>
@@ -129,16 +133,16 @@ std::vector<T> AzimuthalModel::curve(std::span<const T> x, int angle) const {
     };
     if (m_kind != ModelKind::Thread) return to_sim2d(zhu_curve(x, g));
 
-    std::array<std::vector<T>, 3> lobes = thread_lobes(x, g);
+    const fiber::ThreadParams<T, 1> thread = thread_at(x);
+    std::array<std::vector<T>, 3> lobes = thread_lobes(thread, g);
     if (m_theta_bins == 0) {
         for (int j = 0; j < g.bins; ++j) lobes[0][j] += lobes[1][j] + lobes[2][j];
         return to_sim2d(lobes[0]);
     }
     std::vector<T> out(size_t(m_theta_bins) * size_t(g.bins), T(0));
-    const size_t alphas = x.size() - 3;  // alpha_0..2 are the last three parameters
     for (int p = 0; p < 3; ++p) {
         std::vector<T> phi = to_sim2d(lobes[p]);
-        std::vector<T> theta = longitudinal_bins(x[alphas + p], g.theta_i_deg);
+        std::vector<T> theta = longitudinal_bins(thread.beta_m[size_t(p)], g.theta_i_deg);
         for (int t = 0; t < m_theta_bins; ++t)
             for (int k = 0; k < g.bins; ++k)
                 out[size_t(t) * g.bins + k] += theta[t] * phi[k];
@@ -147,23 +151,27 @@ std::vector<T> AzimuthalModel::curve(std::span<const T> x, int angle) const {
 }
 
 template <typename T>
-std::array<std::vector<T>, 3> AzimuthalModel::thread_lobes(
-    std::span<const T> x, const AzimuthalGeometry& g) const {
-    using std::exp;
-    // Parameters: [lambda_0..2 | r0a r0b r0c r1a r2a r2b r2c], beta_0..2, sigma_a
-    // (, alpha_0..2).
-    const int nl = m_joint ? 7 : 3;
-    std::array<T, 3> lambda;
-    if (m_joint) {
-        fiber::ScaleFactors<T> s;
-        s.form = fiber::ScaleForm::Eq5;
-        s.r0a = x[0], s.r0b = x[1], s.r0c = x[2], s.r1a = x[3];
-        s.r2a = x[4], s.r2b = x[5], s.r2c = x[6];
-        lambda = s(T(std::cos(radians(g.theta_i_deg))));
-    } else {
-        lambda = {x[0], x[1], x[2]};
+fiber::ThreadParams<T, 1> AzimuthalModel::thread_at(std::span<const T> x) const {
+    LOOM_DCHECK(m_kind == ModelKind::Thread && x.size() == m_parameters.size());
+    fiber::ThreadParams<T, 1> t;
+    t.eta = T(m_geometries.front().eta);
+    t.scale.form = m_joint ? fiber::ScaleForm::Eq5 : fiber::ScaleForm::Constant;
+    for (size_t i = 0; i < x.size(); ++i) {
+        [[maybe_unused]] const bool named =
+            fiber::set_param(t, m_parameters[i].name, x[i]);
+        LOOM_DCHECK(named);
     }
-    const T& sigma_a = x[nl + 3];
+    return t;
+}
+
+template <typename T>
+std::array<std::vector<T>, 3> AzimuthalModel::thread_lobes(
+    const fiber::ThreadParams<T, 1>& t, const AzimuthalGeometry& g) const {
+    using std::exp;
+    // The scale factors at theta_i: eq. 5 when joint, else the constants.
+    const std::array<T, 3> lambda =
+        m_joint ? t.scale(T(std::cos(radians(g.theta_i_deg)))) : t.scale.lambda;
+    const T& sigma_a = t.sigma_a[0];
     const double sigma = value_of(sigma_a);
     const size_t nh = g.h.size();
     std::vector<double> one(nh, 1.0), zero(nh, 0.0), tr(nh), dtr(nh);
@@ -173,7 +181,7 @@ std::array<std::vector<T>, 3> AzimuthalModel::thread_lobes(
     }
     std::array<std::vector<T>, 3> out;
     for (int p = 0; p < 3; ++p) {
-        T s = fiber::azimuthal_scale(T(x[nl + p]));
+        T s = fiber::azimuthal_scale(T(t.beta_n[size_t(p)]));
         LobeMasses m = p == 0 ? logistic_lobe_masses(g, p, value_of(s), one, zero)
                               : logistic_lobe_masses(g, p, value_of(s), tr, dtr);
         out[p].resize(g.bins);

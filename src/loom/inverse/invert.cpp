@@ -18,7 +18,9 @@ namespace {
 
 /// The number of inverted parameters for a scale-factor form (parameter_names()).
 constexpr int parameter_count(fiber::ScaleForm form) {
-    return form == fiber::ScaleForm::Constant ? 12 : 16;
+    fiber::ThreadParams<double, 3> t;
+    t.scale.form = form;
+    return fiber::free_parameter_count(t);
 }
 
 /// \brief e^{2 mean(sigma_a)}: photos determine the transmitted lobes' lambda_p
@@ -31,36 +33,17 @@ T transmitted_scale(const Spectrum<T, 3>& sigma_a) {
     return exp(T(2.0 / 3.0) * (sigma_a[0] + sigma_a[1] + sigma_a[2]));
 }
 
-std::vector<fit::ParameterSpec> parameter_specs(const fiber::ThreadParams<double, 3>& t) {
+/// \brief The inverted parameters of \p params: the model's free parameters (fiber
+/// parameters.h) with their bounds, the attenuated ones moved divided by
+/// transmitted_scale, what the photos determine best.
+template <typename P>
+std::vector<fit::ParameterSpec> parameter_specs(P params) {
+    const double transmitted = transmitted_scale(params.sigma_a);
     std::vector<fit::ParameterSpec> specs;
-    const char* rgb = "rgb";
-    for (int k = 0; k < 3; ++k)
-        specs.push_back({fmt::format("sigma_a_{}", rgb[k]), t.sigma_a[k], 0, 30, 0.05});
-    for (int p = 0; p < 3; ++p)
-        specs.push_back(
-            {fmt::format("alpha_{}", p), t.beta_m[std::size_t(p)], 0.01, 1, 0.05});
-    for (int p = 0; p < 3; ++p)
-        specs.push_back(
-            {fmt::format("beta_{}", p), t.beta_n[std::size_t(p)], 0.01, 1, 0.05});
-    const fiber::ScaleFactors<double>& f = t.scale;
-    if (f.form == fiber::ScaleForm::Constant) {
-        // The transmitted lobes' energies move as lambda_p e^{-2 mean(sigma_a)}
-        // (transmitted_scale), what the photos determine best.
-        const double transmitted = transmitted_scale(t.sigma_a);
-        for (int p = 0; p < 3; ++p)
-            specs.push_back({fmt::format("lambda_{}", p),
-                             f.lambda[std::size_t(p)] / (p == 0 ? 1 : transmitted), 0, 1,
-                             0.05});
-    } else {
-        // Bounds that keep r2a cos + r2b >= 0.1 for every cos in [0, 1].
-        specs.push_back({"r0a", f.r0a, -2, 2, 0.02});
-        specs.push_back({"r0b", f.r0b, -2, 2, 0.02});
-        specs.push_back({"r0c", f.r0c, -1, 1, 0.02});
-        specs.push_back({"r1a", f.r1a, 0, 2, 0.05});
-        specs.push_back({"r2a", f.r2a, -0.9, 100, 0.05});
-        specs.push_back({"r2b", f.r2b, 1, 100, 0.05});
-        specs.push_back({"r2c", f.r2c, -1, 1, 0.02});
-    }
+    fiber::for_each_free_param(params, [&](const fiber::ParamInfo& p, double x) {
+        if (fiber::has_flag(p.flags, fiber::ParamFlags::Attenuated)) x /= transmitted;
+        specs.push_back({std::string(p.name), x, p.lo, p.hi, p.rate});
+    });
     return specs;
 }
 
@@ -82,28 +65,22 @@ fiber::ThreadParams<double, 3> with_scale_form(fiber::ThreadParams<double, 3> t,
     return t;
 }
 
-/// The thread parameters at unconstrained \p u, as scalars of type T (Dual: d / du).
-template <typename T>
-fiber::ThreadParams<T, 3> params_at(const std::vector<fit::ParameterSpec>& specs,
-                                    const std::vector<T>& u,
-                                    const fiber::ThreadParams<double, 3>& base) {
-    fiber::ThreadParams<T, 3> t = fiber::cast_params<T>(base);
-    auto x = [&](std::size_t i) { return fit::from_unconstrained(specs[i], u[i]); };
-    for (std::size_t k = 0; k < 3; ++k) {
-        t.sigma_a[int(k)] = x(k);
-        t.beta_m[k] = x(3 + k);
-        t.beta_n[k] = x(6 + k);
-    }
-    fiber::ScaleFactors<T>& f = t.scale;
-    if (f.form == fiber::ScaleForm::Constant) {
-        const T transmitted = transmitted_scale(t.sigma_a);
-        f.lambda[0] = x(9);
-        for (std::size_t p = 1; p < 3; ++p) f.lambda[p] = x(9 + p) * transmitted;
-    } else {
-        f.r0a = x(9), f.r0b = x(10), f.r0c = x(11), f.r1a = x(12);
-        f.r2a = x(13), f.r2b = x(14), f.r2c = x(15);
-    }
-    return t;
+/// \brief The parameters at unconstrained \p u, as scalars of type T (Dual: d / du):
+/// \p base with its free parameters replaced (parameter_specs()'s inverse).
+template <typename T, typename P>
+auto params_at(const std::vector<fit::ParameterSpec>& specs, const std::vector<T>& u,
+               const P& base) {
+    auto params = fiber::cast_params<T>(base);
+    std::vector<T> x;
+    for (std::size_t i = 0; i < specs.size(); ++i)
+        x.push_back(fit::from_unconstrained(specs[i], u[i]));
+    fiber::unpack(params, std::span<const T>(x));
+    const T transmitted = transmitted_scale(params.sigma_a);
+    fiber::for_each_free_param(params, [&](const fiber::ParamInfo& p, T& value) {
+        if (fiber::has_flag(p.flags, fiber::ParamFlags::Attenuated))
+            value = value * transmitted;
+    });
+    return params;
 }
 
 /// A photo box-filtered to the replay's resolution, with its mask (1 where it counts).
@@ -114,8 +91,8 @@ struct Target {
     double norm = 0;  ///< sum_masked |photo|^2
 };
 
-Target make_target(const Capture& capture, const Photo& photo,
-                   const fiber::ThreadParams<double, 3>& proposal,
+template <typename P>
+Target make_target(const Capture& capture, const Photo& photo, const P& proposal,
                    const InvertStage& stage, int vertices, std::uint64_t seed) {
     const int w = photo.image.width, h = photo.image.height;
     int d = 1;
@@ -153,10 +130,12 @@ Target make_target(const Capture& capture, const Photo& photo,
     return t;
 }
 
-template <typename T>
-T target_loss(const Target& t, const fiber::ThreadParams<T, 3>& params) {
+/// The relative L2 loss of the render of \p params against the photo of \p t.
+template <typename P>
+typename P::Scalar target_loss(const Target& t, const P& params) {
+    using T = typename P::Scalar;
     const std::vector<Spectrum<T, 3>> img =
-        replay(t.replay, fiber::ThreadBcsdf<T, 3>(params));
+        replay(t.replay, fiber::model_of_t<P>(params));
     T sum(0);
     for (std::size_t i = 0; i < img.size(); ++i) {
         if (t.mask[i] == 0) continue;
@@ -170,11 +149,10 @@ T target_loss(const Target& t, const fiber::ThreadParams<T, 3>& params) {
 
 /// The Gauss-Newton normal equations of target_loss() in the N unconstrained variables
 /// (the Dual derivatives of \p params): residuals (render - photo) / sqrt(norm).
-template <int N>
-fit::NormalEquations target_normal_equations(
-    const Target& t, const fiber::ThreadParams<Dual<N>, 3>& params) {
+template <int N, typename P>
+fit::NormalEquations target_normal_equations(const Target& t, const P& params) {
     const std::vector<Spectrum<Dual<N>, 3>> img =
-        replay(t.replay, fiber::ThreadBcsdf<Dual<N>, 3>(params));
+        replay(t.replay, fiber::model_of_t<P>(params));
     Eigen::Matrix<double, N, N> jtj = Eigen::Matrix<double, N, N>::Zero();
     Eigen::Vector<double, N> jtr = Eigen::Vector<double, N>::Zero();
     double loss = 0;
@@ -195,8 +173,8 @@ fit::NormalEquations target_normal_equations(
 }
 
 /// The capture's photos recorded for replay, photo i from streams of seed + 977 i.
-std::vector<Target> make_targets(const Capture& capture,
-                                 const fiber::ThreadParams<double, 3>& proposal,
+template <typename P>
+std::vector<Target> make_targets(const Capture& capture, const P& proposal,
                                  const InvertStage& stage, int vertices,
                                  std::uint64_t seed) {
     std::vector<Target> targets;
@@ -246,7 +224,7 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
             std::fill(grad.begin(), grad.end(), 0.0);
             return best_loss;
         }
-        const fiber::ThreadParams<D, 3> p = dual_params(u);
+        const auto p = dual_params(u);
         // The photos in parallel, summed in their order (the same at any thread count).
         std::vector<D> losses(targets.size());
         parallel_for(targets.size(),
@@ -268,7 +246,7 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
     if (stopped) r.u = best_u, r.loss = best_loss;
     if (!stopped && stage.refinements > 0) {
         fit::LeastSquares least_squares = [&](std::span<const double> u) {
-            const fiber::ThreadParams<D, 3> p = dual_params(u);
+            const auto p = dual_params(u);
             std::vector<fit::NormalEquations> parts(targets.size());
             parallel_for(targets.size(), [&](std::uint64_t i) {
                 parts[i] = target_normal_equations<N>(targets[i], p);
@@ -302,11 +280,8 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
 }  // namespace
 
 std::vector<std::string> parameter_names(fiber::ScaleForm form) {
-    std::vector<std::string> names;
-    for (const fit::ParameterSpec& s :
-         parameter_specs(with_scale_form(fiber::ThreadParams<double, 3>{}, form)))
-        names.push_back(s.name);
-    return names;
+    return fiber::parameter_names(
+        with_scale_form(fiber::ThreadParams<double, 3>{}, form));
 }
 
 double capture_loss(const Capture& capture, const fiber::ThreadParams<double, 3>& params,

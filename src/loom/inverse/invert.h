@@ -66,8 +66,10 @@ struct InvertResult {
     bool complete = true;  ///< false if stopped
 };
 
-/// The names of the inverted parameters, in their order: sigma_a (3), alpha_p (3),
-/// beta_p (3), then lambda_p (3) or eq. 5's r0a r0b r0c r1a r2a r2b r2c.
+/// \brief The names of the inverted parameters, in their order: the thread's free
+/// parameters with scale factors of \p form (fiber::for_each_param in fiber/thread.h):
+/// sigma_a (3), alpha_p (3), beta_p (3), then lambda_p (3) or eq. 5's r0a r0b r0c r1a r2a
+/// r2b r2c.
 std::vector<std::string> parameter_names(
     fiber::ScaleForm form = fiber::ScaleForm::Constant);
 
@@ -82,8 +84,10 @@ double capture_loss(const Capture& capture, const fiber::ThreadParams<double, 3>
                     const InvertStage& stage, int vertices, std::uint64_t seed);
 
 /// \brief Thread BCSDF parameters from the capture's photos: Adam (fit/adam.h) on the
-/// bounded parameters of parameter_names(), exact gradients by Dual numbers through the
-/// replayed renders, coarse to fine (InvertOptions::stages).
+/// bounded parameters of parameter_names() (the bounds of the thread's parameter list),
+/// exact gradients by Dual numbers through the replayed renders, coarse to fine
+/// (InvertOptions::stages). The stages are generic over the model's parameter list;
+/// the thread is the one model inverted.
 InvertResult invert(const Capture& capture, const InvertOptions& options);
 
 }  // namespace loom::inverse

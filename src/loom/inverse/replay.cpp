@@ -36,12 +36,13 @@ struct PathRecorder {
     const render::Scene& scene;
     const render::Accel& accel;
     const render::Emitters& emitters;
-    const fiber::ThreadBcsdf<Float, 3>& proposal;
+    const fiber::Bcsdf& proposal;
     int lights, vertices, spp;
 
     /// The bounce proposal's density at \p wi (fiber frame).
     float proposal_pdf(float h, const Vec3f& wo, const Vec3f& wi) const {
-        return 0.5f * proposal.pdf(h, wo, wi) + 0.5f * uniform_sphere_pdf<float>();
+        return 0.5f * fiber::pdf(proposal, h, wo, wi)
+               + 0.5f * uniform_sphere_pdf<float>();
     }
 
     void record(render::HitPoint v, Vec3f d, std::uint32_t pixel, Rng& rng,
@@ -89,7 +90,7 @@ struct PathRecorder {
             const Point2f u{rng.uniform_float(), rng.uniform_float()};
             Vec3f wi;
             if (rng.uniform_float() < 0.5f) {
-                const auto s = proposal.sample(h, wo, uc, u);
+                const auto s = fiber::sample(proposal, h, wo, uc, u);
                 if (!s) return;
                 wi = s->wi;
             } else {
@@ -120,9 +121,9 @@ struct PathRecorder {
 
 }  // namespace
 
-ReplayImage record_photo(const Capture& capture, const Photo& photo,
-                         const fiber::ThreadParams<double, 3>& proposal,
-                         const ReplaySettings& settings) {
+ReplayImage detail::record_photo(const Capture& capture, const Photo& photo,
+                                 const fiber::Bcsdf& proposal,
+                                 const ReplaySettings& settings) {
     const int spp = settings.spp, downsample = settings.downsample;
     require(spp >= 1 && spp <= 4096 && downsample >= 1 && downsample <= 64,
             "replay: spp must be in [1, 4096] and the downsampling in [1, 64]", "invert");
@@ -133,12 +134,10 @@ ReplayImage record_photo(const Capture& capture, const Photo& photo,
     const render::Camera camera(scene.camera);
     const render::Accel accel(scene);
     const render::Emitters emitters(scene);
-    const fiber::ThreadBcsdf<Float, 3> proposal_bcsdf(
-        fiber::cast_params<Float>(proposal));
     const PathRecorder recorder{scene,
                                 accel,
                                 emitters,
-                                proposal_bcsdf,
+                                proposal,
                                 int(scene.lights.size()) + int(photo.emitters.size()),
                                 settings.vertices,
                                 spp};

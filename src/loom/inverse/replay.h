@@ -2,9 +2,10 @@
 
 #include <array>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
-#include <loom/fiber/thread.h>
+#include <loom/fiber/bcsdf.h>
 #include <loom/inverse/capture.h>
 
 namespace loom::inverse {
@@ -44,8 +45,8 @@ struct ReplaySettings {
 ///
 /// Light transport: camera rays hit the thread; at every vertex on the thread each light
 /// of the photo is sampled once (shadowed by the plies), and a bounce direction is drawn
-/// from a fixed proposal (the thread BCSDF at the recording's parameters, mixed half and
-/// half with uniform directions so that no direction is starved); bounces that hit the
+/// from a fixed proposal (a fiber model, the recording's, mixed half and half with
+/// uniform directions so that no direction is starved); bounces that hit the
 /// thread again make the next vertex, bounces that leave carry nothing (the lights are
 /// all reached by the light samples). Each record's weight divides by the proposal's
 /// density, which does not change with the parameters: the replayed image is an
@@ -61,16 +62,30 @@ struct ReplayImage {
     std::vector<RGB> background;  ///< per pixel
 };
 
-/// Records \p photo at its camera's resolution divided by \p settings.downsample; bounce
-/// directions are proposed from the thread BCSDF of \p proposal.
+namespace detail {
+/// record_photo() with the model \p proposal (replay.cpp).
 ReplayImage record_photo(const Capture& capture, const Photo& photo,
-                         const fiber::ThreadParams<double, 3>& proposal,
-                         const ReplaySettings& settings);
+                         const fiber::Bcsdf& proposal, const ReplaySettings& settings);
+}  // namespace detail
 
-/// The image of \p replay for the thread BCSDF \p model (T = float, double or Dual<N>).
-template <typename T>
-std::vector<Spectrum<T, 3>> replay(const ReplayImage& replay,
-                                   const fiber::ThreadBcsdf<T, 3>& model) {
+/// \brief Records \p photo at its camera's resolution divided by \p settings.downsample;
+/// bounce directions are proposed from the fiber model \p proposal: a fiber::Bcsdf, or
+/// the parameters of one of its models (a thread's by default, so that `{}` is the
+/// default thread).
+template <typename Proposal = fiber::ThreadParams<double, 3>>
+ReplayImage record_photo(const Capture& capture, const Photo& photo,
+                         const Proposal& proposal, const ReplaySettings& settings) {
+    if constexpr (std::is_same_v<Proposal, fiber::Bcsdf>)
+        return detail::record_photo(capture, photo, proposal, settings);
+    else
+        return detail::record_photo(capture, photo, fiber::make_bcsdf(proposal),
+                                    settings);
+}
+
+/// \brief The image of \p replay for the fiber model \p model (ChiangBcsdf, ThreadBcsdf:
+/// any model of fiber::Bcsdf on T = float, double or Dual<N>).
+template <template <typename, int> class Model, typename T>
+std::vector<Spectrum<T, 3>> replay(const ReplayImage& replay, const Model<T, 3>& model) {
     using S = Spectrum<T, 3>;
     std::vector<S> image(replay.background.size());
     for (std::size_t i = 0; i < image.size(); ++i)

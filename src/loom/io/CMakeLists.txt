@@ -4,6 +4,7 @@ add_library(loom_io STATIC
     circles_file.cpp  circles_file.h
     curve_file.cpp    curve_file.h
     exr_input.cpp     exr_input.h
+    fiber_models.cpp  fiber_models.h
     fit_json.cpp      fit_json.h
     image_file.cpp    image_file.h
     json_read.cpp     json_read.h

@@ -96,7 +96,7 @@ ordered_json thread_to_json(const fiber::ThreadParams<double, 3>& t,
                            {"r0c", s.r0c},  {"r1a", s.r1a}, {"r2a", s.r2a},
                            {"r2b", s.r2b},  {"r2c", s.r2c}};
     return {{"schema", "loom.thread/1"},
-            {"model", "thread"},
+            {"model", fiber::ThreadBcsdf<double, 3>::name},
             {"eta", t.eta},
             {"sigma_a", {t.sigma_a[0], t.sigma_a[1], t.sigma_a[2]}},
             {"alpha", t.beta_m},

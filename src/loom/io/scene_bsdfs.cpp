@@ -1,5 +1,5 @@
-// The bsdfs (materials): diffuse, dielectric, conductor and roughconductor, and the
-// fiber models hair (Chiang et al. 2016) and Loom's thread.
+// The bsdfs (materials): diffuse, dielectric, conductor and roughconductor; the fiber
+// models' plugins are their io entries (fiber_models.h).
 
 #include <array>
 #include <optional>
@@ -13,9 +13,7 @@
 #include <fmt/ranges.h>
 
 #include <loom/core/error.h>
-#include <loom/fiber/chiang.h>
-#include <loom/fiber/thread.h>
-#include <loom/io/fit_json.h>
+#include <loom/io/fiber_models.h>
 #include <loom/io/scene_bsdfs.h>
 #include <loom/io/scene_properties.h>
 #include <loom/io/text_scan.h>
@@ -44,21 +42,6 @@ std::optional<double> named_ior(std::string_view name) {
     for (const auto& [n, value] : k_named_iors)
         if (n == name) return value;
     return std::nullopt;
-}
-
-/// \brief An index of refraction given as a number or by name (any letter case), as
-/// Mitsuba's int_ior / ext_ior; \p fallback names the default.
-double ior(const SceneObject& bsdf, std::string_view name, std::string_view fallback) {
-    const Property* p = bsdf.find(name);
-    if (!p) return *named_ior(fallback);
-    const auto* text = std::get_if<std::string>(&p->value);
-    if (!text) return positive_float(bsdf, name, 0);
-    if (std::optional<double> value = named_ior(lower(*text))) return *value;
-    std::vector<std::string_view> names;
-    for (const auto& entry : k_named_iors) names.push_back(entry.first);
-    throw Error(fmt::format("unknown {} '{}' of {}; known materials: {}", name, *text,
-                            bsdf.label(), fmt::join(names, ", ")),
-                p->where.str());
 }
 
 /// \brief Reads the optional factor \p name, which Loom supports only at its default 1.
@@ -111,69 +94,27 @@ render::Material conductor_bsdf(const SceneObject& bsdf) {
     return c;
 }
 
-/// \brief The absorption of a `hair` bsdf: `sigma_a` (times `scale`), the melanin
-/// concentrations (Mitsuba's default 1.3 and 0.2), or Loom's `reflectance`.
-RGB hair_absorption(const SceneObject& bsdf, Float beta_n) {
-    const bool sigma_a = has(bsdf, "sigma_a");
-    const bool eumelanin = has(bsdf, "eumelanin"), pheomelanin = has(bsdf, "pheomelanin");
-    const bool color = has(bsdf, "reflectance");
-    if (int(sigma_a) + int(eumelanin || pheomelanin) + int(color) > 1)
-        fail(bsdf, fmt::format("{}: give the absorption one way: sigma_a, "
-                               "eumelanin/pheomelanin or reflectance",
-                               bsdf.label()));
-    if (sigma_a)
-        return bsdf.get_rgb("sigma_a") * Float(float_at_least(bsdf, "scale", 1, 0));
-    if (color) {
-        const RGB reflectance = bsdf.get_rgb("reflectance");
-        return checked(bsdf,
-                       [&] { return fiber::sigma_a_from_color(reflectance, beta_n); });
-    }
-    const Float eu = Float(bsdf.get_float("eumelanin", 1.3));
-    const Float pheo = Float(bsdf.get_float("pheomelanin", 0.2));
-    return checked(bsdf, [&] { return fiber::sigma_a_from_melanin(eu, pheo); });
-}
-
-/// Mitsuba's `hair` (Chiang et al. 2016).
-render::Material hair_bsdf(const SceneObject& bsdf) {
-    fiber::ChiangParams<Float, 3> p;
-    p.beta_m = Float(bsdf.get_float("longitudinal_roughness", 0.3));
-    p.beta_n = Float(bsdf.get_float("azimuthal_roughness", 0.3));
-    p.alpha = Float(bsdf.get_float("scale_tilt", 2));
-    p.eta = Float(ior(bsdf, "int_ior", "amber") / ior(bsdf, "ext_ior", "air"));
-    p.sigma_a = hair_absorption(bsdf, p.beta_n);
-    return checked(
-        bsdf, [&] { return render::FiberMaterial{fiber::ChiangBcsdf<Float, 3>(p)}; },
-        " (beta_m is longitudinal_roughness, beta_n azimuthal_roughness, alpha "
-        "scale_tilt, eta int_ior / ext_ior)");
-}
-
-/// Loom's `thread`: a loom.thread/1 file, optionally with its sigma_a replaced and its
-/// longitudinal roughnesses scaled by alpha_scale.
-render::Material thread_bsdf(const SceneObject& bsdf) {
-    fiber::ThreadParams<double, 3> p = read_thread_file(existing_file(bsdf));
-    if (has(bsdf, "sigma_a")) {
-        const RGB sigma_a = bsdf.get_rgb("sigma_a");
-        for (int i = 0; i < 3; ++i) p.sigma_a[i] = double(sigma_a[i]);
-    }
-    // alpha_scale multiplies the three longitudinal roughnesses (supplement Fig. 12's
-    // sweep); the model then checks that they stay in [0.01, 1].
-    const double alpha_scale = bsdf.get_float("alpha_scale", 1.0);
-    for (double& a : p.beta_m) a *= alpha_scale;
-    return checked(bsdf, [&] {
-        return render::FiberMaterial{
-            fiber::ThreadBcsdf<Float, 3>(fiber::cast_params<Float>(p))};
-    });
-}
-
 }  // namespace
+
+double ior(const SceneObject& bsdf, std::string_view name, std::string_view fallback) {
+    const Property* p = bsdf.find(name);
+    if (!p) return *named_ior(fallback);
+    const auto* text = std::get_if<std::string>(&p->value);
+    if (!text) return positive_float(bsdf, name, 0);
+    if (std::optional<double> value = named_ior(lower(*text))) return *value;
+    std::vector<std::string_view> names;
+    for (const auto& entry : k_named_iors) names.push_back(entry.first);
+    throw Error(fmt::format("unknown {} '{}' of {}; known materials: {}", name, *text,
+                            bsdf.label(), fmt::join(names, ", ")),
+                p->where.str());
+}
 
 render::Material build_bsdf(const SceneObject& bsdf) {
     if (bsdf.type == "diffuse") return diffuse_bsdf(bsdf);
     if (bsdf.type == "dielectric") return dielectric_bsdf(bsdf);
     if (bsdf.type == "conductor" || bsdf.type == "roughconductor")
         return conductor_bsdf(bsdf);
-    if (bsdf.type == "hair") return hair_bsdf(bsdf);
-    if (bsdf.type == "thread") return thread_bsdf(bsdf);
+    if (std::optional<render::Material> fiber = build_fiber_bsdf(bsdf)) return *fiber;
     unsupported_type(bsdf);
 }
 

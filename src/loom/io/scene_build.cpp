@@ -16,6 +16,7 @@
 #include <spdlog/spdlog.h>
 
 #include <loom/core/error.h>
+#include <loom/fiber/bcsdf.h>
 #include <loom/io/scene_bsdfs.h>
 #include <loom/io/scene_build.h>
 #include <loom/io/scene_fabric.h>
@@ -180,13 +181,13 @@ int SceneBuilder::yarn_material(const SceneObject& fabric, const SceneObject* bs
                                 std::string_view role) {
     if (!bsdf)
         fail(fabric, fmt::format("{} has no bsdf for its {} yarns; nest a fiber bsdf "
-                                 "(hair or thread) named '{}', or one unnamed for both",
-                                 fabric.label(), role, role));
+                                 "({}) named '{}', or one unnamed for both",
+                                 fabric.label(), role, fiber::model_names(), role));
     const int index = material(*bsdf);
     if (!is_fiber(m_scene.materials[std::size_t(index)]))
-        fail(fabric, fmt::format("the {} yarns of {} need a fiber bsdf (hair or thread), "
-                                 "not {} ({})",
-                                 role, fabric.label(), bsdf->label(), bsdf->where.str()));
+        fail(fabric, fmt::format("the {} yarns of {} need a fiber bsdf ({}), not {} ({})",
+                                 role, fabric.label(), fiber::model_names(),
+                                 bsdf->label(), bsdf->where.str()));
     return index;
 }
 
@@ -229,14 +230,13 @@ int SceneBuilder::default_material() {
 int SceneBuilder::shape_material(const SceneObject& shape, const SceneObject* bsdf,
                                  bool curves) {
     if (!bsdf && curves)
-        fail(shape, fmt::format("{} has no bsdf; curve shapes need a fiber bsdf (hair or "
-                                "thread)",
-                                shape.label()));
+        fail(shape, fmt::format("{} has no bsdf; curve shapes need a fiber bsdf ({})",
+                                shape.label(), fiber::model_names()));
     const int index = bsdf ? material(*bsdf) : default_material();
     if (is_fiber(m_scene.materials[std::size_t(index)]) == curves) return index;
     if (curves)
-        fail(shape, fmt::format("{} needs a fiber bsdf (hair or thread), not {} ({})",
-                                shape.label(), bsdf->label(), bsdf->where.str()));
+        fail(shape, fmt::format("{} needs a fiber bsdf ({}), not {} ({})", shape.label(),
+                                fiber::model_names(), bsdf->label(), bsdf->where.str()));
     fail(shape, fmt::format("{} is a surface; the fiber {} ({}) goes on curve shapes "
                             "(bsplinecurve, linearcurve, hair, patch)",
                             shape.label(), bsdf->label(), bsdf->where.str()));

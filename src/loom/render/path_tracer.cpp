@@ -31,7 +31,9 @@ PathTracer::PathTracer(const Scene& scene)
             require(m >= 0 && m < materials
                         && std::holds_alternative<FiberMaterial>(
                             scene.materials[std::size_t(m)]),
-                    "a fabric's yarns need fiber materials (hair or thread)", "fabric");
+                    fmt::format("a fabric's yarns need fiber materials ({})",
+                                fiber::model_names()),
+                    "fabric");
         require(std::isfinite(f.patch_u) && std::isfinite(f.patch_v) && f.patch_u > 0
                     && f.patch_v > 0,
                 "a fabric's patch size in UV units must be positive", "fabric");
