@@ -27,7 +27,7 @@ loom_test_suite(math_tests LABEL fast
 loom_test_suite(fiber_tests LABEL fast
     SOURCES fiber/chiang_derivative_test.cpp fiber/chiang_sampling_test.cpp
             fiber/chiang_test.cpp fiber/fiber_frame_test.cpp fiber/furnace_test.cpp
-            fiber/thread_derivative_test.cpp fiber/thread_sampling_test.cpp
+            fiber/parameters_test.cpp fiber/thread_derivative_test.cpp fiber/thread_sampling_test.cpp
             fiber/thread_test.cpp
     LIBS loom_fiber)
 
@@ -68,7 +68,7 @@ loom_test_suite(predict_tests LABEL fast
 target_compile_definitions(predict_tests PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 loom_test_suite(io_tests LABEL fast
-    SOURCES io/fuzz_regression_test.cpp
+    SOURCES io/fiber_models_test.cpp io/fuzz_regression_test.cpp
             io/scene/scene_build_test.cpp io/scene/scene_xml_test.cpp
             io/scene/yarn_bsdfs_test.cpp
             io/formats/circles_file_test.cpp io/formats/curve_file_test.cpp

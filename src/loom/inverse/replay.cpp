@@ -40,12 +40,13 @@ render::Scene photo_scene(const Capture& capture, const Photo& photo) {
 struct PathRecorder {
     const render::TwoScaleWalk& walk;
     const render::DirectLighting& lights;
-    const fiber::ThreadBcsdf<Float, 3>& proposal;
+    const fiber::Bcsdf& proposal;
     int emitters, vertices, spp;
 
     /// The bounce proposal's density at \p wi (fiber frame).
     float proposal_pdf(float h, const Vec3f& wo, const Vec3f& wi) const {
-        return 0.5f * proposal.pdf(h, wo, wi) + 0.5f * uniform_sphere_pdf<float>();
+        return 0.5f * fiber::pdf(proposal, h, wo, wi)
+               + 0.5f * uniform_sphere_pdf<float>();
     }
 
     /// A bounce direction (fiber frame): half the time from the proposal BCSDF, else
@@ -54,7 +55,7 @@ struct PathRecorder {
         const float uc = rng.uniform_float();
         const Point2f u{rng.uniform_float(), rng.uniform_float()};
         if (rng.uniform_float() < 0.5f) {
-            const auto s = proposal.sample(h, wo, uc, u);
+            const auto s = fiber::sample(proposal, h, wo, uc, u);
             if (!s) return std::nullopt;
             return s->wi;
         }
@@ -135,9 +136,9 @@ struct PathRecorder {
 
 }  // namespace
 
-ReplayImage record_photo(const Capture& capture, const Photo& photo,
-                         const fiber::ThreadParams<double, 3>& proposal,
-                         const ReplaySettings& settings) {
+ReplayImage detail::record_photo(const Capture& capture, const Photo& photo,
+                                 const fiber::Bcsdf& proposal,
+                                 const ReplaySettings& settings) {
     const int spp = settings.spp, downsample = settings.downsample;
     require(spp >= 1 && spp <= 4096 && downsample >= 1 && downsample <= 64,
             "replay: spp must be in [1, 4096] and the downsampling in [1, 64]", "invert");
@@ -148,11 +149,9 @@ ReplayImage record_photo(const Capture& capture, const Photo& photo,
     const render::Camera camera(scene.camera);
     const render::TwoScaleWalk walk(scene);
     const render::DirectLighting lights(scene, walk);
-    const fiber::ThreadBcsdf<Float, 3> proposal_bcsdf(
-        fiber::cast_params<Float>(proposal));
     const PathRecorder recorder{walk,
                                 lights,
-                                proposal_bcsdf,
+                                proposal,
                                 int(scene.lights.size()) + int(photo.emitters.size()),
                                 settings.vertices,
                                 spp};

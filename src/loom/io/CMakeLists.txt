@@ -1,5 +1,7 @@
 # The only module (with apps) that reads and writes files and text.
 add_library(loom_io STATIC
+    # The fiber-model registry: each model's scene plugin, XML writer and JSON
+    fiber_models.cpp             fiber_models.h
     # Mitsuba scene XML: its IR, the parser and writer, and the build of a render scene
     scene/scene_bsdfs.cpp        scene/scene_bsdfs.h
     scene/scene_build.cpp        scene/scene_build.h
