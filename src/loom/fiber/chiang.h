@@ -166,8 +166,8 @@ private:
         return params;
     }
 
-    static void check_range(const char* name, const T& x, double lo, double hi) {
-        check_parameter(name, x, lo, hi, "chiang fiber");
+    static void check_range(const char* parameter, const T& x, double lo, double hi) {
+        check_parameter(parameter, x, lo, hi, "chiang fiber");
     }
 
     Outgoing outgoing(T h, const Vec3<T>& wo) const {

@@ -223,13 +223,13 @@ private:
             for (int p = 0; p < lobes; ++p)
                 check_range(fmt::format("lambda_{}", p), s.lambda[p], 0.0, 1e3);
         } else {
-            for (auto [name, x] : {std::pair{"r0a", s.r0a},
-                                   {"r0b", s.r0b},
-                                   {"r0c", s.r0c},
-                                   {"r1a", s.r1a},
-                                   {"r2a", s.r2a},
-                                   {"r2c", s.r2c}})
-                check_range(name, x, -1e3, 1e3);
+            for (auto [parameter, x] : {std::pair{"r0a", s.r0a},
+                                        {"r0b", s.r0b},
+                                        {"r0c", s.r0c},
+                                        {"r1a", s.r1a},
+                                        {"r2a", s.r2a},
+                                        {"r2c", s.r2c}})
+                check_range(parameter, x, -1e3, 1e3);
             // r2a cos + r2b must stay positive for every cos in [0, 1].
             check_range("r2b", s.r2b, 1e-6, 1e3);
             check_range("r2a + r2b", T(s.r2a + s.r2b), 1e-6, 2e3);
@@ -237,8 +237,9 @@ private:
         return params;
     }
 
-    static void check_range(const std::string& name, const T& x, double lo, double hi) {
-        check_parameter(name, x, lo, hi, "thread bcsdf");
+    static void check_range(const std::string& parameter, const T& x, double lo,
+                            double hi) {
+        check_parameter(parameter, x, lo, hi, "thread bcsdf");
     }
 
     Outgoing outgoing(T h, const Vec3<T>& wo) const {

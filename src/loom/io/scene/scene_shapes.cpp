@@ -23,33 +23,22 @@
 #include <loom/io/scene/scene_properties.h>
 #include <loom/io/scene/scene_shapes.h>
 #include <loom/io/schemas/patch_json.h>
-#include <loom/math/frame.h>
+#include <loom/render/mesh_primitives.h>
 
 namespace loom::io::plugins {
 
 namespace {
 
-/// Segments around and along the tessellated `cylinder`.
-constexpr int k_cylinder_sides = 256;
-constexpr int k_cylinder_rings = 4;
 /// Largest patch tile count (tiles_x * tiles_y) accepted.
 constexpr int k_max_tiles = 4096;
 
 // ---------------------------------------------------------------------------------------
 // Triangle meshes: obj, ply, rectangle, cylinder
 
-/// \brief Maps \p mesh by \p m: positions as points, normals by the inverse transpose
-/// (renormalised).
+/// \brief Maps \p mesh by \p m (render::transform_mesh), which must not be singular.
 void transform_mesh(const SceneObject& obj, const Matrix4& m, TriangleMesh& mesh) {
     uniform_scale(obj, m);  // rejects a singular m
-    const Eigen::Matrix3d normal_matrix = linear_part(m).inverse().transpose();
-    for (Point3<float>& p : mesh.positions)
-        p = to_point3f(transform_point(m, Eigen::Vector3d(p.x, p.y, p.z)));
-    for (Normal3<float>& n : mesh.normals) {
-        const Eigen::Vector3d t =
-            (normal_matrix * Eigen::Vector3d(n.x, n.y, n.z)).normalized();
-        n = {float(t.x()), float(t.y()), float(t.z())};
-    }
+    render::transform_mesh(m, mesh);
 }
 
 /// \brief Per-vertex normals as the angle-weighted mean of the faces' normals (what
@@ -122,38 +111,9 @@ TriangleMesh mesh_file_shape(const SceneObject& s) {
 
 /// `rectangle`: the square [-1, 1]^2 at z = 0, normal +z, uv in [0, 1]^2.
 TriangleMesh rectangle_shape(const SceneObject& s) {
-    TriangleMesh mesh;
-    mesh.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
-    mesh.normals.assign(4, Normal3<float>(0, 0, 1));
-    mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+    TriangleMesh mesh = render::unit_rectangle();
     transform_mesh(s, to_world(s), mesh);
     if (s.get_bool("flip_normals", false)) flip_mesh(mesh);
-    return mesh;
-}
-
-/// \brief The open unit tube x^2 + y^2 = 1, z in [0, 1], with outward normals and uv =
-/// (angle / 2 pi, z); the seam's vertices are doubled so that u runs 0 to 1.
-TriangleMesh unit_tube() {
-    TriangleMesh mesh;
-    const int columns = k_cylinder_sides + 1;
-    for (int k = 0; k <= k_cylinder_rings; ++k)
-        for (int i = 0; i < columns; ++i) {
-            const double phi = 2 * Pi * double(i % k_cylinder_sides) / k_cylinder_sides;
-            const float c = float(std::cos(phi)), s = float(std::sin(phi));
-            const float z = float(k) / float(k_cylinder_rings);
-            mesh.positions.emplace_back(c, s, z);
-            mesh.normals.emplace_back(c, s, 0.0f);
-            mesh.uvs.push_back({float(i) / float(k_cylinder_sides), z});
-        }
-    auto index = [&](int i, int k) { return std::uint32_t(k * columns + i); };
-    for (int k = 0; k < k_cylinder_rings; ++k)
-        for (int i = 0; i < k_cylinder_sides; ++i) {
-            const std::uint32_t a = index(i, k), b = index(i + 1, k), c = index(i, k + 1),
-                                d = index(i + 1, k + 1);
-            mesh.triangles.push_back({a, b, c});
-            mesh.triangles.push_back({b, d, c});
-        }
     return mesh;
 }
 
@@ -163,16 +123,9 @@ TriangleMesh cylinder_shape(const SceneObject& s) {
     const Eigen::Vector3d p0 = eigen(s.get_point("p0", Point3<double>(0, 0, 0)));
     const Eigen::Vector3d p1 = eigen(s.get_point("p1", Point3<double>(0, 0, 1)));
     const double radius = positive_float(s, "radius", 1);
-    const Eigen::Vector3d d = p1 - p0;
-    if (!(d.norm() > 0)) fail(s, "p0 and p1 of shape 'cylinder' coincide");
-    const Eigen::Vector3d axis = d.normalized();
-    const Frame<double> f = Frame<double>::from_z({axis.x(), axis.y(), axis.z()});
-    Matrix4 local = Matrix4::Identity();
-    local.block<3, 1>(0, 0) = radius * Eigen::Vector3d(f.x.x, f.x.y, f.x.z);
-    local.block<3, 1>(0, 1) = radius * Eigen::Vector3d(f.y.x, f.y.y, f.y.z);
-    local.block<3, 1>(0, 2) = d;
-    local.block<3, 1>(0, 3) = p0;
-    TriangleMesh mesh = unit_tube();
+    if (!((p1 - p0).norm() > 0)) fail(s, "p0 and p1 of shape 'cylinder' coincide");
+    const Matrix4 local = render::cylinder_frame(p0, p1, radius);
+    TriangleMesh mesh = render::unit_tube();
     transform_mesh(s, to_world(s) * local, mesh);
     if (s.get_bool("flip_normals", false)) flip_mesh(mesh);
     return mesh;

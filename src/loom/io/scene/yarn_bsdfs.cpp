@@ -1,9 +1,11 @@
 #include <string>
-#include <vector>
+#include <string_view>
 
 #include <fmt/format.h>
 
 #include <loom/core/error.h>
+#include <loom/fiber/bcsdf.h>
+#include <loom/io/fiber_models.h>
 #include <loom/io/scene/scene_bsdfs.h>
 #include <loom/io/scene/scene_properties.h>
 #include <loom/io/scene/scene_xml.h>
@@ -13,26 +15,12 @@ namespace loom::io {
 
 namespace {
 
-/// One property tag of a bsdf (`<float name="scale_tilt" value="2"/>`).
-struct PropertyTag {
-    const char* tag;
-    const char* name;
-    std::string value;
-};
-
-/// The yarns file of two bsdfs of \p type with \p properties, ids warp and weft.
-std::string yarns_file(std::string_view type, const std::vector<PropertyTag>& properties,
-                       std::string_view comment) {
-    std::string bsdfs;
-    for (const char* id : {"warp", "weft"}) {
-        bsdfs += fmt::format("    <bsdf type=\"{}\" id=\"{}\">\n", type, id);
-        for (const PropertyTag& p : properties)
-            bsdfs += fmt::format("        <{} name=\"{}\" value=\"{}\"/>\n", p.tag,
-                                 p.name, p.value);
-        bsdfs += "    </bsdf>\n";
-    }
-    return fmt::format("<!-- {} -->\n<scene version=\"3.0.0\">\n{}</scene>\n", comment,
-                       bsdfs);
+/// A yarns file headed by the XML comment \p comment, whose `warp` and `weft` are the
+/// bsdf elements \p bsdf_xml(id) writes (fiber_models.h).
+template <typename BsdfXml>
+std::string yarns_file(BsdfXml&& bsdf_xml, std::string_view comment) {
+    return fmt::format("<!-- {} -->\n<scene version=\"3.0.0\">\n{}{}</scene>\n", comment,
+                       bsdf_xml("warp"), bsdf_xml("weft"));
 }
 
 }  // namespace
@@ -57,9 +45,9 @@ std::array<render::Material, 2> read_yarn_bsdfs(const std::filesystem::path& pat
         materials[std::size_t(role)] = plugins::build_bsdf(*bsdf);
         bsdf->check_all_used();
         if (!plugins::is_fiber(materials[std::size_t(role)]))
-            plugins::fail(*bsdf, fmt::format("the {} yarns need a fiber bsdf (hair or "
-                                             "thread), not {}",
-                                             id, bsdf->label()));
+            plugins::fail(*bsdf,
+                          fmt::format("the {} yarns need a fiber bsdf ({}), not {}", id,
+                                      fiber::model_names(), bsdf->label()));
     }
     return materials;
 }
@@ -67,19 +55,18 @@ std::array<render::Material, 2> read_yarn_bsdfs(const std::filesystem::path& pat
 std::string yarn_bsdfs_xml(const fiber::ChiangParams<Float, 3>& fiber,
                            std::string_view comment) {
     return yarns_file(
-        "hair",
-        {{"rgb", "sigma_a",
-          fmt::format("{}, {}, {}", fiber.sigma_a[0], fiber.sigma_a[1],
-                      fiber.sigma_a[2])},
-         {"float", "longitudinal_roughness", fmt::format("{}", fiber.beta_m)},
-         {"float", "azimuthal_roughness", fmt::format("{}", fiber.beta_n)},
-         {"float", "scale_tilt", fmt::format("{}", fiber.alpha)},
-         {"float", "int_ior", fmt::format("{}", fiber.eta)}},
+        [&](std::string_view id) {
+            return FiberModelIo<fiber::ChiangBcsdf<Float, 3>>::bsdf_xml(fiber, id);
+        },
         comment);
 }
 
 std::string yarn_bsdfs_xml(const std::string& thread_file, std::string_view comment) {
-    return yarns_file("thread", {{"string", "filename", thread_file}}, comment);
+    return yarns_file(
+        [&](std::string_view id) {
+            return FiberModelIo<fiber::ThreadBcsdf<Float, 3>>::bsdf_xml(id, thread_file);
+        },
+        comment);
 }
 
 }  // namespace loom::io
