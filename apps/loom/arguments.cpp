@@ -70,10 +70,6 @@ RGB parse_rgb(const std::string& text, const std::string& flag) {
     return v.size() == 1 ? RGB(Float(v[0])) : RGB(Float(v[0]), Float(v[1]), Float(v[2]));
 }
 
-double shortest(Float x) {
-    return std::stod(fmt::format("{}", x));
-}
-
 CLI::Validator finite_number() {
     return CLI::Validator(
         [](std::string& text) -> std::string {

@@ -18,9 +18,6 @@ std::vector<double> parse_list(const std::string& text, const std::string& flag)
 /// One value (grey) or R,G,B.
 RGB parse_rgb(const std::string& text, const std::string& flag);
 
-/// A Float as the shortest decimal that reads back to it (1.55, not 1.5499999523).
-double shortest(Float x);
-
 /// \brief CLI11 check for a real-valued option: a finite number. NaN, infinities and
 /// values beyond double's range are refused (the library checks the value's own range).
 CLI::Validator finite_number();

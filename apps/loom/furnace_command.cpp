@@ -14,6 +14,7 @@
 #include <loom/core/timer.h>
 #include <loom/fiber/furnace.h>
 #include <loom/io/fiber_models.h>
+#include <loom/io/schemas/json_read.h>
 
 #include "arguments.h"
 #include "commands.h"
@@ -57,7 +58,7 @@ fiber::ChiangParams<Float, 3> chiang_params(const FurnaceArgs& a, double beta_m,
 }
 
 nlohmann::ordered_json to_json(const RGB& c) {
-    return {shortest(c[0]), shortest(c[1]), shortest(c[2])};
+    return {io::shortest(c[0]), io::shortest(c[1]), io::shortest(c[2])};
 }
 
 fiber::FurnaceOptions furnace_options(const FurnaceArgs& a) {

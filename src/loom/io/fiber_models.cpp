@@ -1,7 +1,6 @@
 // The io entries of the fiber models: Mitsuba's `hair` (Chiang et al. 2016) and Loom's
 // `thread`, and the dispatch over fiber::Bcsdf that finds a bsdf's entry by its type.
 
-#include <cstdlib>
 #include <string>
 
 #include <fmt/format.h>
@@ -10,6 +9,7 @@
 #include <loom/io/fiber_models.h>
 #include <loom/io/scene/scene_bsdfs.h>
 #include <loom/io/scene/scene_properties.h>
+#include <loom/io/schemas/json_read.h>
 
 namespace loom::io {
 
@@ -41,11 +41,6 @@ RGB hair_absorption(const SceneObject& bsdf, Float beta_n) {
     const Float eu = Float(bsdf.get_float("eumelanin", 1.3));
     const Float pheo = Float(bsdf.get_float("pheomelanin", 0.2));
     return checked(bsdf, [&] { return fiber::sigma_a_from_melanin(eu, pheo); });
-}
-
-/// The double whose shortest text is \p x's (1.55, not 1.5499999523).
-double shortest(Float x) {
-    return std::strtod(fmt::format("{}", x).c_str(), nullptr);
 }
 
 /// The fiber material of \p bsdf if its type is \p Model's name.

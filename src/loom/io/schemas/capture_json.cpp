@@ -1,7 +1,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -424,15 +423,6 @@ void read_photos(const Node& n, const fs::path& dir, inverse::Capture& capture) 
 
 // ---------------------------------------------------------------------------------------
 // Writing
-
-/// The double whose shortest text is \p x's (0.1f is written 0.1, not 0.100000001).
-template <typename T>
-double shortest(T x) {
-    const std::string text = fmt::format("{}", x);
-    double v = 0;
-    std::from_chars(text.data(), text.data() + text.size(), v);
-    return v;
-}
 
 template <typename V>
 ordered_json xyz(const V& v) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <charconv>
 #include <filesystem>
 #include <initializer_list>
 #include <string>
@@ -42,6 +43,16 @@ template <typename V>
 V optional_field(const nlohmann::json& j, const char* key, V fallback,
                  const std::string& where) {
     return j.contains(key) ? field<V>(j, key, where) : fallback;
+}
+
+/// \brief The double whose shortest decimal text is \p x's, for writing a float into
+/// JSON: 0.1f is written 0.1, not 0.100000001.
+template <typename T>
+double shortest(T x) {
+    const std::string text = fmt::format("{}", x);
+    double v = 0;
+    std::from_chars(text.data(), text.data() + text.size(), v);
+    return v;
 }
 
 }  // namespace loom::io
