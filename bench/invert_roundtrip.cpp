@@ -44,21 +44,13 @@ ThreadParams<double, 3> thread(std::array<double, 3> sigma_a, std::array<double,
     return t;
 }
 
-std::vector<double> flatten(const ThreadParams<double, 3>& t) {
-    std::vector<double> x;
-    for (int k = 0; k < 3; ++k) x.push_back(t.sigma_a[k]);
-    for (double a : t.beta_m) x.push_back(a);
-    for (double b : t.beta_n) x.push_back(b);
-    for (double l : t.scale.lambda) x.push_back(l);
-    return x;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
     using namespace loom;
     int size = 128, clean_spp = 512, noisy_spp = 32, sets = 3;
     loom::inverse::InvertOptions options;
+    options.model = loom::inverse::ModelChoice::Thread;  // threads of known parameters
     std::string json_path, only;
     const auto integer = [](int& v) {
         return [&v](const std::string& s) { v = bench::to_int(s); };
@@ -105,11 +97,15 @@ int main(int argc, char** argv) {
             Timer timer;
             const inverse::InvertResult r = inverse::invert(training, options);
             const double seconds = timer.seconds();
-            const std::vector<double> want = flatten(set.params), got = flatten(r.params);
+            const auto& inverted = std::get<ThreadParams<double, 3>>(r.best().params);
+            const std::vector<double> want = fiber::pack(set.params),
+                                      got = fiber::pack(inverted);
             nlohmann::ordered_json errors;
             std::string line;
             for (std::size_t i = 0; i < want.size(); ++i) {
-                const double e = std::abs(got[i] - want[i]) / want[i];
+                // Relative, or absolute for a parameter that is 0 (the tilt).
+                const double e =
+                    std::abs(got[i] - want[i]) / (want[i] != 0 ? std::abs(want[i]) : 1.0);
                 errors[names[i]] = e;
                 line += fmt::format(" {} {:.3f}->{:.3f} ({:.0f}%)", names[i], want[i],
                                     got[i], 100 * e);
@@ -119,7 +115,7 @@ int main(int argc, char** argv) {
             for (const inverse::Capture* c :
                  std::array<const inverse::Capture*, 2>{&held_out, &training})
                 for (const inverse::Photo& p : c->photos) {
-                    const double d = inverse::appearance_difference(*c, p, r.params,
+                    const double d = inverse::appearance_difference(*c, p, inverted,
                                                                     set.params, 256, 77);
                     views[p.name] = d;
                     (c == &held_out ? held : train) +=
@@ -147,13 +143,13 @@ int main(int argc, char** argv) {
             std::printf(
                 "%s, photos at %d spp: inverted in %.1f s, loss %.4g\n  held out:%s\n  "
                 "training:%s\n  parameters:%s\n",
-                set.name, spp, seconds, r.loss, held.c_str(), train.c_str(),
+                set.name, spp, seconds, r.best().loss, held.c_str(), train.c_str(),
                 line.c_str());
             std::fflush(stdout);
             report.push_back({{"set", set.name},
                               {"photo_spp", spp},
                               {"seconds", seconds},
-                              {"loss", r.loss},
+                              {"loss", r.best().loss},
                               {"relative_parameter_error", errors},
                               {"appearance_difference", views}});
         }

@@ -59,7 +59,9 @@ loom_test_suite(render_tests LABEL fast
     LIBS loom_render loom_test_support)
 
 loom_test_suite(inverse_tests LABEL fast
-    SOURCES inverse/invert_test.cpp inverse/replay_test.cpp inverse/synthetic_test.cpp
+    SOURCES inverse/invert_test.cpp inverse/invert_models_test.cpp
+        inverse/photo_lighting_test.cpp inverse/replay_test.cpp inverse/synthetic_test.cpp
+        inverse/uncertainty_test.cpp
     LIBS loom_inverse)
 
 loom_test_suite(predict_tests LABEL fast

@@ -1,4 +1,5 @@
-// loom invert: thread BCSDF parameters from photographs of a thread (loom.capture/1).
+// loom invert: a fiber model (the thread BCSDF or a Chiang fiber) from photographs of a
+// thread (loom.capture/1).
 
 #include <filesystem>
 #include <memory>
@@ -14,7 +15,7 @@
 #include <loom/inverse/invert.h>
 #include <loom/inverse/replay.h>
 #include <loom/io/schemas/capture_json.h>
-#include <loom/io/schemas/fit_json.h>
+#include <loom/io/schemas/fiber_json.h>
 
 #include "arguments.h"
 #include "commands.h"
@@ -32,24 +33,8 @@ struct InvertArgs {
     int scatterings = inverse::InvertOptions{}.vertices;
     std::string scale = "constant";
     std::uint64_t seed = 0;
+    ModelArgs model;
 };
-
-std::string describe(const fiber::ThreadParams<double, 3>& t) {
-    const fiber::ScaleFactors<double>& f = t.scale;
-    const std::string scale =
-        f.form == fiber::ScaleForm::Constant
-            ? fmt::format("lambda ({:.3f}, {:.3f}, {:.3f})", f.lambda[0], f.lambda[1],
-                          f.lambda[2])
-            : fmt::format(
-                "r0 ({:.3f}, {:.3f}, {:.3f}) r1a {:.3f} r2 ({:.3f}, {:.3f}, "
-                "{:.3f})",
-                f.r0a, f.r0b, f.r0c, f.r1a, f.r2a, f.r2b, f.r2c);
-    return fmt::format(
-        "sigma_a ({:.3f}, {:.3f}, {:.3f}) alpha ({:.3f}, {:.3f}, {:.3f}) "
-        "beta ({:.3f}, {:.3f}, {:.3f}) {}",
-        t.sigma_a[0], t.sigma_a[1], t.sigma_a[2], t.beta_m[0], t.beta_m[1], t.beta_m[2],
-        t.beta_n[0], t.beta_n[1], t.beta_n[2], scale);
-}
 
 void run(const InvertArgs& a) {
     require(a.iterations >= 0 && a.iterations <= 100000,
@@ -57,13 +42,15 @@ void run(const InvertArgs& a) {
     require(a.refinements >= 0 && a.refinements <= 1000,
             "--refinements must be in [0, 1000]", "command line");
     const inverse::Capture capture = io::read_capture_file(a.capture);
+    inverse::InvertOptions options;
+    inverse::Capture heldout;
+    apply_model_options(a.model, options, heldout);
     // The result's directory before the minutes of inversion, not after them.
     const std::filesystem::path out_dir = std::filesystem::path(a.out).parent_path();
     if (!out_dir.empty()) make_output_directory(out_dir);
     check_output_file(a.out);
     if (!a.sheets.empty()) make_output_directory(a.sheets);
     if (!a.loss_plot.empty()) check_plot_file(a.loss_plot);
-    inverse::InvertOptions options;
     options.seed = a.seed;
     options.vertices = a.scatterings;
     options.scale = a.scale == "eq5" ? fiber::ScaleForm::Eq5 : fiber::ScaleForm::Constant;
@@ -74,31 +61,39 @@ void run(const InvertArgs& a) {
     options.stop = &interrupt.flag();
     options.progress = [](const inverse::InvertStep& step) {
         if (step.refinement || step.iteration % 25 == 0)
-            spdlog::info("stage {} {} {}: loss {:.5g}; {}", step.stage + 1,
-                         step.refinement ? "refinement" : "iteration", step.iteration,
-                         step.loss, describe(step.params));
+            spdlog::info("{} stage {} {} {}: loss {:.5g}; {}", step.model, step.stage + 1,
+                         step.validation   ? "validation refit"
+                         : step.refinement ? "refinement"
+                                           : "iteration",
+                         step.iteration, step.loss, describe(step.params));
     };
-    spdlog::info("{}: {} photos; inverting {} parameters", a.capture,
-                 capture.photos.size(), inverse::parameter_names(options.scale).size());
+    spdlog::info("{}: {} photos{}; inverting the {} model", a.capture,
+                 capture.photos.size(),
+                 options.heldout ? fmt::format(", {} held out", heldout.photos.size())
+                                 : std::string(),
+                 a.model.model);
     Timer timer;
     const inverse::InvertResult r = inverse::invert(capture, options);
-    nlohmann::ordered_json source = {{"capture", a.capture},
-                                     {"loss", r.loss},
-                                     {"iterations", r.iterations},
-                                     {"complete", r.complete},
-                                     {"seconds", timer.seconds()}};
-    write_file_atomic(a.out, io::thread_to_json(r.params, source).dump(2) + "\n");
-    spdlog::info("loss {:.5g} after {} iterations ({:.1f} s): {}", r.loss, r.iterations,
-                 timer.seconds(), describe(r.params));
+    const inverse::ModelFit& best = r.best();
+    nlohmann::ordered_json source = {
+        {"capture", a.capture},          {"loss", best.loss},
+        {"iterations", best.iterations}, {"complete", r.complete},
+        {"seconds", timer.seconds()},    {"inversion", inversion_report(r)}};
+    write_file_atomic(a.out, io::fiber_to_json(best.params, source).dump(2) + "\n");
+    log_inversion(r);
     if (!a.sheets.empty()) {
         const std::vector<double> errors =
-            write_inversion_sheets(capture, r.params, a.sheets);
+            write_inversion_sheets(capture, best.params, a.sheets);
         for (std::size_t k = 0; k < errors.size(); ++k)
             spdlog::info("photo {}: relative RMS error {:.2f} % ({}/{}_sheet.png)",
                          capture.photos[k].name, 100 * errors[k], a.sheets,
                          capture.photos[k].name);
     }
-    if (!a.loss_plot.empty() && !r.losses.empty()) write_loss_plot(r.losses, a.loss_plot);
+    if (!a.loss_plot.empty() && !best.losses.empty())
+        write_loss_plot(best.losses, a.loss_plot);
+    // The result's one line, shown even with --quiet.
+    fmt::print(stderr, "loom invert: {} -> {}\n", summary_line(r, timer.seconds()),
+               a.out);
     if (!r.complete) {
         spdlog::warn("interrupted: wrote the best parameters so far to {}", a.out);
         throw Interrupted{};
@@ -110,8 +105,7 @@ void run(const InvertArgs& a) {
 void add_invert_command(CLI::App& app) {
     auto a = std::make_shared<InvertArgs>();
     CLI::App* cmd = app.add_subcommand(
-        "invert",
-        "Thread BCSDF parameters from photographs of a thread (loom.capture/1)");
+        "invert", "A fiber model from photographs of a thread (loom.capture/1)");
     cmd->add_option("capture", a->capture, "The capture description (JSON)")->required();
     cmd->add_option("--out", a->out, "Write the loom.thread/1 result here")
         ->capture_default_str();
@@ -134,6 +128,7 @@ void add_invert_command(CLI::App& app) {
     cmd->add_option("--sheets", a->sheets,
                     "Write photo | render | difference sheets (PNG) into this directory");
     cmd->add_option("--loss-plot", a->loss_plot, "Write the loss curve (PNG) here");
+    add_model_options(*cmd, a->model);
     cmd->callback([a] { run(*a); });
 }
 

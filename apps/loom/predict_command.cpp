@@ -16,6 +16,7 @@
 #include <loom/inverse/synthetic.h>
 #include <loom/io/scene/yarn_bsdfs.h>
 #include <loom/io/schemas/capture_json.h>
+#include <loom/io/schemas/fiber_json.h>
 #include <loom/io/schemas/fit_json.h>
 #include <loom/io/schemas/patch_json.h>
 #include <loom/predict/predict.h>
@@ -35,6 +36,7 @@ struct PredictArgs {
                          reference_yarns;
     int spp = 64, res = 256, photo_size = 128;
     bool chiang = false;
+    ModelArgs model;
 };
 
 fs::path scenes_dir() {
@@ -81,7 +83,7 @@ void synthesize(const fs::path& dir, int size, bool chiang) {
 /// Writes photo | render | difference sheets into \p dir; each photo's relative RMS
 /// error by name.
 nlohmann::ordered_json photo_errors(const inverse::Capture& capture,
-                                    const fiber::ThreadParams<double, 3>& params,
+                                    const inverse::FiberParams& params,
                                     const fs::path& dir) {
     const std::vector<double> errors = write_inversion_sheets(capture, params, dir);
     nlohmann::ordered_json out;
@@ -92,38 +94,38 @@ nlohmann::ordered_json photo_errors(const inverse::Capture& capture,
 
 /// \brief The artefacts of the inversion into \p out: thread.json, the loss plot, the
 /// photo sheets; and into \p report the inversion's numbers, those of the views held out
-/// (heldout.json beside the capture) and, for a synthetic capture, how far their look is
-/// from the thread the photos were rendered from (truth.json).
+/// (\p held_out, if any) and, for a synthetic capture, how far their look is from the
+/// thread the photos were rendered from (truth.json beside the capture).
 void write_inversion(const inverse::Capture& capture, const fs::path& capture_path,
+                     const inverse::Capture* held_out, const fs::path& held_out_path,
                      const predict::Prediction& p, const fs::path& out,
                      nlohmann::ordered_json& report) {
-    const inverse::InvertResult& r = p.inversion;
+    const inverse::ModelFit& best = p.inversion.best();
     const fs::path thread_file = out / "thread.json";
-    write_file_atomic(
-        thread_file, io::thread_to_json(
-                         r.params, {{"capture", capture_path.string()}, {"loss", r.loss}})
-                             .dump(2)
-                         + "\n");
-    write_loss_plot(r.losses, out / "loss.png");
-    report["inversion"] = {{"loss", r.loss},
-                           {"iterations", r.iterations},
-                           {"seconds", p.invert_seconds},
-                           {"relative_rms_error_per_photo",
-                            photo_errors(capture, r.params, out / "sheets")}};
-    spdlog::info(
-        "inverted in {:.1f} s (loss {:.4g}): {}; photo | render | difference in {}",
-        p.invert_seconds, r.loss, thread_file.string(), (out / "sheets").string());
-    const fs::path held_out_path = capture_path.parent_path() / "heldout.json",
-                   truth_path = capture_path.parent_path() / "truth.json";
-    if (fs::exists(held_out_path)) {
-        const inverse::Capture held_out = io::read_capture_file(held_out_path);
-        nlohmann::ordered_json h = {{"capture", held_out_path.string()},
-                                    {"relative_rms_error_per_photo",
-                                     photo_errors(held_out, r.params, out / "sheets")}};
-        if (fs::exists(truth_path)) {
+    write_file_atomic(thread_file,
+                      io::fiber_to_json(best.params, {{"capture", capture_path.string()},
+                                                      {"loss", best.loss}})
+                              .dump(2)
+                          + "\n");
+    write_loss_plot(best.losses, out / "loss.png");
+    report["inversion"] = inversion_report(p.inversion);
+    report["inversion"]["seconds"] = p.invert_seconds;
+    report["inversion"]["relative_rms_error_per_photo"] =
+        photo_errors(capture, best.params, out / "sheets");
+    log_inversion(p.inversion);
+    spdlog::info("inverted in {:.1f} s: {}; photo | render | difference in {}",
+                 p.invert_seconds, thread_file.string(), (out / "sheets").string());
+    const fs::path truth_path = capture_path.parent_path() / "truth.json";
+    if (held_out) {
+        nlohmann::ordered_json h = {
+            {"capture", held_out_path.string()},
+            {"relative_rms_error_per_photo",
+             photo_errors(*held_out, best.params, out / "sheets")}};
+        const auto* thread = std::get_if<fiber::ThreadParams<double, 3>>(&best.params);
+        if (thread && fs::exists(truth_path)) {
             const fiber::ThreadParams<double, 3> truth = io::read_thread_file(truth_path);
-            for (const inverse::Photo& photo : held_out.photos) {
-                const double d = inverse::appearance_difference(held_out, photo, r.params,
+            for (const inverse::Photo& photo : held_out->photos) {
+                const double d = inverse::appearance_difference(*held_out, photo, *thread,
                                                                 truth, 256, 77);
                 h["appearance_difference_from_truth"][photo.name] = d;
                 spdlog::info("held-out view {}: {:.2f} % from the true thread's look",
@@ -132,7 +134,7 @@ void write_inversion(const inverse::Capture& capture, const fs::path& capture_pa
         }
         report["held_out"] = h;
     }
-    report["thread"] = io::thread_to_json(r.params, {});
+    report["thread"] = io::fiber_to_json(best.params, {});
 }
 
 void run(const PredictArgs& a) {
@@ -170,13 +172,22 @@ void run(const PredictArgs& a) {
     nlohmann::ordered_json report = {{"capture", capture_path.string()},
                                      {"pattern", a.pattern}};
     const inverse::Capture capture = io::read_capture_file(capture_path);
+    // The views held out: the option's, or heldout.json beside the capture.
+    ModelArgs model = a.model;
+    if (model.heldout.empty() && fs::exists(capture_path.parent_path() / "heldout.json"))
+        model.heldout = (capture_path.parent_path() / "heldout.json").string();
+    inverse::Capture held_out;
+    apply_model_options(model, options.invert, held_out);
     InterruptGuard interrupt;
     options.invert.stop = &interrupt.flag();
     options.invert.progress = [](const inverse::InvertStep& step) {
         if (step.refinement || step.iteration % 50 == 0)
-            spdlog::info("invert: stage {} {} {}: loss {:.5g}", step.stage + 1,
-                         step.refinement ? "refinement" : "iteration", step.iteration,
-                         step.loss);
+            spdlog::info("invert {}: stage {} {} {}: loss {:.5g}", step.model,
+                         step.stage + 1,
+                         step.validation   ? "validation refit"
+                         : step.refinement ? "refinement"
+                                           : "iteration",
+                         step.iteration, step.loss);
     };
     // The report so far after every step, so that an interrupted run keeps it.
     const auto save_report = [&] {
@@ -186,7 +197,8 @@ void run(const PredictArgs& a) {
     const auto write_step = [&](predict::PredictStep step, const predict::Prediction& p) {
         switch (step) {
             case predict::PredictStep::Inverted:
-                write_inversion(capture, capture_path, p, out, report);
+                write_inversion(capture, capture_path, options.invert.heldout,
+                                model.heldout, p, out, report);
                 break;
             case predict::PredictStep::Woven: {
                 const fs::path patch_file = out / "patch.json";
@@ -217,8 +229,10 @@ void run(const PredictArgs& a) {
     };
     const predict::Prediction p = predict::predict(capture, options, write_step);
     if (!p.complete) throw Interrupted{};
-    spdlog::info("predicted {} in {:.1f} s: {}", a.pattern, total.seconds(),
-                 (out / "cloth.png").string());
+    // The result's one line, shown even with --quiet.
+    fmt::print(stderr, "loom predict: {}; {} in {:.1f} s -> {}\n",
+               summary_line(p.inversion, p.invert_seconds), a.pattern, total.seconds(),
+               (out / "cloth.png").string());
 }
 
 }  // namespace
@@ -250,6 +264,7 @@ void add_predict_command(CLI::App& app) {
     cmd->add_flag(
         "--chiang", a->chiang,
         "With --synthesize: plies of Chiang fibers instead of the thread BCSDF");
+    add_model_options(*cmd, a->model);
     cmd->callback([a] { run(*a); });
 }
 

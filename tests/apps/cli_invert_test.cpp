@@ -5,8 +5,10 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <loom/io/formats/image_file.h>
+#include <loom/io/schemas/fiber_json.h>
 #include <loom/io/schemas/fit_json.h>
 
 #include "support/cli_run.h"
@@ -35,8 +37,8 @@ TEST_F(InvertCli, WritesAValidThreadFileWithItsLoss) {
     // --out in a directory that does not exist yet: it is made before the inversion.
     const std::string out = (dir / "results" / "thread.json").string();
     const auto r =
-        run_loom("invert " + k_capture + " --iterations 8 --refinements 2 -q --out " + out
-                 + " --sheets " + (dir / "sheets").string());
+        run_loom("invert " + k_capture + " --model thread --iterations 8 --refinements 2 -q "
+                 "--out " + out + " --sheets " + (dir / "sheets").string());
     ASSERT_EQ(r.exit_code, 0) << r.err;
     // One photo | render | difference sheet per photo, three photos wide.
     const loom::render::Image sheet =
@@ -50,6 +52,30 @@ TEST_F(InvertCli, WritesAValidThreadFileWithItsLoss) {
     EXPECT_GT(t.scale.lambda[0], 0);
 }
 
+// --model chiang writes a loom.thread/1 file of model "chiang" with the inversion's
+// report; --heldout validates on the views it names, and with -q the summary line on
+// stderr still gives each one's error.
+TEST_F(InvertCli, InvertsAChiangFiberAndReportsHeldOutViews) {
+    const std::string out = (dir / "fiber.json").string();
+    const auto r = run_loom("invert " + k_capture
+                            + " --model chiang --iterations 4 --refinements 1 -q --out "
+                            + out + " --heldout " + std::string(LOOM_SOURCE_DIR)
+                            + "/scenes/capture/heldout.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("loom invert: chiang model, loss "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("held out: side-oblique "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(", back-oblique "), std::string::npos) << r.err;
+    const loom::inverse::FiberParams fiber = loom::io::read_fiber_file(out);
+    using Chiang = loom::fiber::ChiangParams<double, 3>;
+    ASSERT_TRUE(std::holds_alternative<Chiang>(fiber));
+    const nlohmann::json doc = nlohmann::json::parse(std::ifstream(out));
+    EXPECT_EQ(doc["model"], "chiang");
+    const nlohmann::json& fit = doc["source"]["inversion"]["fits"][0];
+    EXPECT_EQ(fit["standard_errors"].size(), 6u);
+    EXPECT_EQ(fit["validation"]["kind"], "heldout");
+    EXPECT_EQ(fit["validation"]["relative_rms_per_view"].size(), 2u);
+}
+
 TEST_F(InvertCli, BadCapturesGiveOneLine) {
     std::ofstream(dir / "bad.json") << R"({"schema": "loom.capture/1", "photos": []})";
     expect_one_line_error(run_loom("invert " + (dir / "bad.json").string() + " -q"),
@@ -60,6 +86,12 @@ TEST_F(InvertCli, BadCapturesGiveOneLine) {
                           "iterations");
     expect_one_line_error(run_loom("invert " + k_capture + " --refinements 5000 -q"),
                           "refinements");
+    expect_one_line_error(run_loom("invert " + k_capture + " --model hair -q"),
+                          "--model");
+    expect_one_line_error(run_loom("invert " + k_capture + " --eta 0.5 -q"), "--eta");
+    expect_one_line_error(
+        run_loom("invert " + k_capture + " --heldout /no/such/heldout.json -q"),
+        "/no/such/heldout.json");
     std::ofstream(dir / "file") << "";  // --out under a file: refused before inverting
     const CliRun under_file = run_loom("invert " + k_capture + " -q --out "
                                        + (dir / "file" / "t.json").string());

@@ -31,6 +31,18 @@ Capture synthetic_capture(const fiber::ThreadParams<double, 3>& truth, int size,
     return c;
 }
 
+/// The thread BCSDF the inversion kept.
+const fiber::ThreadParams<double, 3>& thread_of(const InvertResult& r) {
+    return std::get<fiber::ThreadParams<double, 3>>(r.best().params);
+}
+
+/// Options that invert the thread model alone.
+InvertOptions thread_options() {
+    InvertOptions options;
+    options.model = ModelChoice::Thread;
+    return options;
+}
+
 fiber::ThreadParams<double, 3> truth() {
     fiber::ThreadParams<double, 3> t;
     t.sigma_a = Spectrum<double, 3>(0.2, 0.7, 1.6);
@@ -46,27 +58,28 @@ fiber::ThreadParams<double, 3> truth() {
 TEST(Invert, RecoversKnownParametersFromSyntheticPhotos) {
     const fiber::ThreadParams<double, 3> t = truth();
     const Capture c = synthetic_capture(t, 24, 8);
-    InvertOptions options;
+    InvertOptions options = thread_options();
     options.stages = {{0, 8, 600}};
     options.vertices = 1;  // direct light: the sampling does not depend on the proposal
     const InvertResult r = invert(c, options);
     ASSERT_TRUE(r.complete);
-    EXPECT_LT(r.loss, 1e-4 * r.losses.front()) << r.iterations << " iterations";
+    const ModelFit& fit = r.best();
+    EXPECT_LT(fit.loss, 1e-4 * fit.losses.front()) << fit.iterations << " iterations";
+    const fiber::ThreadParams<double, 3>& got = thread_of(r);
     // The lobe shapes come back.
     for (std::size_t p = 0; p < 3; ++p) {
-        EXPECT_NEAR(r.params.beta_m[p], t.beta_m[p], 0.05 * t.beta_m[p]) << "alpha_" << p;
-        EXPECT_NEAR(r.params.beta_n[p], t.beta_n[p], 0.05 * t.beta_n[p]) << "beta_" << p;
+        EXPECT_NEAR(got.beta_m[p], t.beta_m[p], 0.05 * t.beta_m[p]) << "alpha_" << p;
+        EXPECT_NEAR(got.beta_n[p], t.beta_n[p], 0.05 * t.beta_n[p]) << "beta_" << p;
     }
-    EXPECT_NEAR(r.params.scale.lambda[0], t.scale.lambda[0], 0.05 * t.scale.lambda[0]);
+    EXPECT_NEAR(got.scale.lambda[0], t.scale.lambda[0], 0.05 * t.scale.lambda[0]);
     // Absorption and the transmitted lobes' energies trade off (lambda_p exp(-sigma_a
     // c) with c = 2 cos(gamma_t) / cos(theta_t) about 2 over the lit part of the
     // thread): their products come back, not each factor.
     for (std::size_t p = 1; p < 3; ++p)
         for (int k = 0; k < 3; ++k) {
-            const double got =
-                r.params.scale.lambda[p] * std::exp(-2 * r.params.sigma_a[k]);
+            const double product = got.scale.lambda[p] * std::exp(-2 * got.sigma_a[k]);
             const double want = t.scale.lambda[p] * std::exp(-2 * t.sigma_a[k]);
-            EXPECT_NEAR(got, want, 0.08 * want) << "lobe " << p << " channel " << k;
+            EXPECT_NEAR(product, want, 0.08 * want) << "lobe " << p << " channel " << k;
         }
 }
 
@@ -76,16 +89,18 @@ TEST(Invert, RecoversKnownParametersFromSyntheticPhotos) {
 TEST(Invert, RefinementFollowsTheAbsorptionValleyToTheTruth) {
     const fiber::ThreadParams<double, 3> t = truth();
     const Capture c = synthetic_capture(t, 24, 8);
-    InvertOptions options;
+    InvertOptions options = thread_options();
     options.stages = {{0, 8, 150, 20}};
     options.vertices = 1;
     const InvertResult r = invert(c, options);
     ASSERT_TRUE(r.complete);
-    EXPECT_LT(r.loss, 1e-8 * r.losses.front()) << r.iterations << " evaluations";
+    const ModelFit& fit = r.best();
+    EXPECT_LT(fit.loss, 1e-8 * fit.losses.front()) << fit.iterations << " evaluations";
+    const fiber::ThreadParams<double, 3>& got = thread_of(r);
     for (int k = 0; k < 3; ++k)
-        EXPECT_NEAR(r.params.sigma_a[k], t.sigma_a[k], 0.01 * t.sigma_a[k]) << k;
+        EXPECT_NEAR(got.sigma_a[k], t.sigma_a[k], 0.01 * t.sigma_a[k]) << k;
     for (std::size_t p = 0; p < 3; ++p)
-        EXPECT_NEAR(r.params.scale.lambda[p], t.scale.lambda[p], 0.01 * t.scale.lambda[p])
+        EXPECT_NEAR(got.scale.lambda[p], t.scale.lambda[p], 0.01 * t.scale.lambda[p])
             << "lambda_" << p;
 }
 
@@ -95,19 +110,19 @@ TEST(Invert, RefinementFollowsTheAbsorptionValleyToTheTruth) {
 TEST(Invert, ReachesTheNoiseFloorOfNoisyPhotos) {
     const fiber::ThreadParams<double, 3> t = truth();
     const Capture c = synthetic_capture(t, 24, 32, 100);
-    InvertOptions options;
+    InvertOptions options = thread_options();
     options.stages = {{12, 8, 150}, {0, 8, 150}};
     const InvertResult r = invert(c, options);
     const double floor =
         capture_loss(c, t, options.stages.back(), options.vertices, options.seed + 1);
-    EXPECT_LT(r.loss, 2 * floor);
-    EXPECT_LT(r.losses.back(), r.losses.front());
+    EXPECT_LT(r.best().loss, 2 * floor);
+    EXPECT_LT(r.best().losses.back(), r.best().losses.front());
 }
 
 TEST(Invert, StopKeepsTheBestParameters) {
     const Capture c = synthetic_capture(truth(), 16, 4);
     std::atomic<bool> stop{false};
-    InvertOptions options;
+    InvertOptions options = thread_options();
     options.stages = {{0, 4, 500}};
     options.stop = &stop;
     int calls = 0;
@@ -116,8 +131,8 @@ TEST(Invert, StopKeepsTheBestParameters) {
     };
     const InvertResult r = invert(c, options);
     EXPECT_FALSE(r.complete);
-    EXPECT_EQ(r.iterations, 20);
-    EXPECT_LE(r.loss, r.losses.front());
+    EXPECT_EQ(r.best().iterations, 20);
+    EXPECT_LE(r.best().loss, r.best().losses.front());
     EXPECT_EQ(parameter_names().size(), 12u);
 }
 
@@ -131,14 +146,14 @@ TEST(Invert, TheFirstEvaluationIsAtTheInitialParameters) {
     eq5.scale.r0a = -0.3, eq5.scale.r0b = 0.2, eq5.scale.r0c = 0.25, eq5.scale.r1a = 0.5;
     eq5.scale.r2a = 0.4, eq5.scale.r2b = 6, eq5.scale.r2c = 0.05;
     for (const fiber::ThreadParams<double, 3>& initial : {truth(), eq5}) {
-        InvertOptions options;
+        InvertOptions options = thread_options();
         options.stages = {{0, 2, 1}};
         options.vertices = 1;
         options.initial = initial;
         options.scale = initial.scale.form;
         std::vector<fiber::ThreadParams<double, 3>> evaluated;
         options.progress = [&](const InvertStep& step) {
-            evaluated.push_back(step.params);
+            evaluated.push_back(std::get<fiber::ThreadParams<double, 3>>(step.params));
         };
         invert(c, options);
         ASSERT_FALSE(evaluated.empty());
@@ -156,16 +171,17 @@ TEST(Invert, TheFirstEvaluationIsAtTheInitialParameters) {
 // and fits the photos as well.
 TEST(Invert, FitsEq5ScaleFactors) {
     const Capture c = synthetic_capture(truth(), 16, 8);
-    InvertOptions options;
+    InvertOptions options = thread_options();
     options.stages = {{0, 8, 300}};
     options.vertices = 1;
     options.scale = fiber::ScaleForm::Eq5;
     const InvertResult r = invert(c, options);
-    EXPECT_EQ(r.params.scale.form, fiber::ScaleForm::Eq5);
+    const fiber::ThreadParams<double, 3>& got = thread_of(r);
+    EXPECT_EQ(got.scale.form, fiber::ScaleForm::Eq5);
     EXPECT_EQ(parameter_names(fiber::ScaleForm::Eq5).size(), 16u);
-    EXPECT_LT(r.loss, 1e-2 * r.losses.front());
+    EXPECT_LT(r.best().loss, 1e-2 * r.best().losses.front());
     const fiber::ThreadParams<double, 3> t = truth();
-    EXPECT_NEAR(r.params.scale(1.0)[0], t.scale.lambda[0], 0.1 * t.scale.lambda[0]);
+    EXPECT_NEAR(got.scale(1.0)[0], t.scale.lambda[0], 0.1 * t.scale.lambda[0]);
 }
 
 TEST(Invert, BadCapturesAreRefused) {

@@ -36,14 +36,15 @@ struct ChiangParams {
 
 /// \brief Visits the fiber's parameters as \p f(ParamInfo, value) (parameters.h): eta
 /// (fixed), sigma_a per channel, beta_m, beta_n, alpha. The bounds are ChiangBcsdf's
-/// ranges, sigma_a's cut to the thread's (for_each_param of ThreadParams).
+/// ranges, sigma_a's cut to the thread's (for_each_param of ThreadParams) and the tilt's
+/// to +-10 degrees (hair's cuticle scales tilt 2-4 degrees; the model accepts +-45).
 template <typename T, int N, typename F>
 constexpr void for_each_param(ChiangParams<T, N>& c, F&& f) {
     f(ParamInfo{"eta", 1.0001, 4, 0.05, ParamFlags::Fixed}, c.eta);
     for (int i = 0; i < N; ++i) f(ParamInfo{sigma_a_name<N>(i), 0, 30}, c.sigma_a[i]);
     f(ParamInfo{"beta_m", 0.01, 1}, c.beta_m);
     f(ParamInfo{"beta_n", 0.01, 1}, c.beta_n);
-    f(ParamInfo{"alpha", -45, 45}, c.alpha);
+    f(ParamInfo{"alpha", -10, 10}, c.alpha);
 }
 
 /// The same fiber in another scalar type.

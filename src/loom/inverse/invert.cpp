@@ -1,5 +1,6 @@
-#include <Eigen/Dense>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -7,236 +8,150 @@
 #include <loom/core/parallel.h>
 #include <loom/fit/adam.h>
 #include <loom/fit/levenberg_marquardt.h>
-#include <loom/fit/parameters.h>
 #include <loom/inverse/invert.h>
-#include <loom/inverse/replay.h>
-#include <loom/math/autodiff.h>
+#include <loom/inverse/inverted_params.h>
+#include <loom/inverse/photo_lighting.h>
+#include <loom/inverse/targets.h>
 
 namespace loom::inverse {
 
 namespace {
 
-/// The number of inverted parameters for a scale-factor form (parameter_names()).
-constexpr int parameter_count(fiber::ScaleForm form) {
-    fiber::ThreadParams<double, 3> t;
-    t.scale.form = form;
-    return fiber::free_parameter_count(t);
-}
+using ThreadP = fiber::ThreadParams<double, 3>;
+using ChiangP = fiber::ChiangParams<double, 3>;
 
-/// \brief e^{2 mean(sigma_a)}: photos determine the transmitted lobes' lambda_p
-/// e^{-sigma_a l} with a chord l near 2 much better than either factor (the two trade off
-/// along a long, shallow valley). Moving lambda_p / transmitted_scale instead turns that
-/// valley into (nearly) the sigma_a axes, which Adam's per-coordinate steps follow fast.
-template <typename T>
-T transmitted_scale(const Spectrum<T, 3>& sigma_a) {
-    using std::exp;
-    return exp(T(2.0 / 3.0) * (sigma_a[0] + sigma_a[1] + sigma_a[2]));
-}
-
-/// \brief The inverted parameters of \p params: the model's free parameters (fiber
-/// parameters.h) with their bounds, the attenuated ones moved divided by
-/// transmitted_scale, what the photos determine best.
+/// The inverted parameter counts a model can have: with and without eta, and for the
+/// thread with either scale form. (Dual<N> needs N at compile time.)
 template <typename P>
-std::vector<fit::ParameterSpec> parameter_specs(P params) {
-    const double transmitted = transmitted_scale(params.sigma_a);
-    std::vector<fit::ParameterSpec> specs;
-    fiber::for_each_free_param(params, [&](const fiber::ParamInfo& p, double x) {
-        if (fiber::has_flag(p.flags, fiber::ParamFlags::Attenuated)) x /= transmitted;
-        specs.push_back({std::string(p.name), x, p.lo, p.hi, p.rate});
-    });
-    return specs;
-}
-
-/// \p t with scale factors of \p form: eq. 5's coefficients start out as the constant
-/// lambdas (lambda_2 = 1 / r2b), constants as eq. 5 at normal incidence.
-fiber::ThreadParams<double, 3> with_scale_form(fiber::ThreadParams<double, 3> t,
-                                               fiber::ScaleForm form) {
-    fiber::ScaleFactors<double>& f = t.scale;
-    if (f.form == form) return t;
-    if (form == fiber::ScaleForm::Eq5) {
-        f.r0a = f.r0b = f.r2a = f.r2c = 0;
-        f.r0c = f.lambda[0];
-        f.r1a = f.lambda[1];
-        f.r2b = 1 / std::max(f.lambda[2], 0.01);
+constexpr std::array<int, 4> possible_counts() {
+    if constexpr (std::is_same_v<P, ThreadP>) {
+        ThreadP constant, eq5;
+        eq5.scale.form = fiber::ScaleForm::Eq5;
+        return {inverted_count(constant, false), inverted_count(constant, true),
+                inverted_count(eq5, false), inverted_count(eq5, true)};
     } else {
-        f.lambda = f(1.0);
+        const P p;
+        return {inverted_count(p, false), inverted_count(p, true), 0, 0};
     }
-    f.form = form;
-    return t;
 }
 
-/// \brief The parameters at unconstrained \p u, as scalars of type T (Dual: d / du):
-/// \p base with its free parameters replaced (parameter_specs()'s inverse).
-template <typename T, typename P>
-auto params_at(const std::vector<fit::ParameterSpec>& specs, const std::vector<T>& u,
-               const P& base) {
-    auto params = fiber::cast_params<T>(base);
-    std::vector<T> x;
-    for (std::size_t i = 0; i < specs.size(); ++i)
-        x.push_back(fit::from_unconstrained(specs[i], u[i]));
-    fiber::unpack(params, std::span<const T>(x));
-    const T transmitted = transmitted_scale(params.sigma_a);
-    fiber::for_each_free_param(params, [&](const fiber::ParamInfo& p, T& value) {
-        if (fiber::has_flag(p.flags, fiber::ParamFlags::Attenuated))
-            value = value * transmitted;
-    });
-    return params;
+/// Calls \p f(std::integral_constant<int, n>{}) for \p n, one of possible_counts<P>().
+template <typename P, typename F>
+void with_dual_size(int n, F&& f) {
+    constexpr std::array<int, 4> counts = possible_counts<P>();
+    const bool found = [&]<std::size_t... I>(std::index_sequence<I...>) {
+        return ((n == counts[I] && (f(std::integral_constant<int, counts[I]>{}), true))
+                || ...);
+    }
+    (std::make_index_sequence<counts.size()>{});
+    require(found, fmt::format("no inversion of {} parameters", n), "invert");
 }
 
-/// A photo box-filtered to the replay's resolution, with its mask (1 where it counts).
-struct Target {
-    ReplayImage replay;
-    std::vector<RGB> pixels;
-    std::vector<float> mask;
-    double norm = 0;  ///< sum_masked |photo|^2
+/// \brief The loss of model P over some targets as a function of the N unconstrained
+/// variables of its inverted parameters around \p base.
+template <int N, typename P>
+struct Problem {
+    std::vector<const Target*> targets;
+    std::vector<fit::ParameterSpec> specs;
+    P base;
+    bool free_eta = false;
+
+    /// The parameters at u with d/du.
+    auto dual_params(std::span<const double> u) const {
+        std::vector<Dual<N>> du;
+        for (int i = 0; i < N; ++i) du.push_back(make_variable<N>(u[std::size_t(i)], i));
+        return params_at(specs, std::span<const Dual<N>>(du), base, free_eta);
+    }
+    P params(std::span<const double> u) const {
+        return params_at(specs, u, base, free_eta);
+    }
+    /// The loss and its gradient; the photos in parallel, summed in their order (the
+    /// same at any thread count).
+    Dual<N> loss(std::span<const double> u) const {
+        const auto p = dual_params(u);
+        std::vector<Dual<N>> losses(targets.size());
+        parallel_for(targets.size(),
+                     [&](std::uint64_t i) { losses[i] = target_loss(*targets[i], p); });
+        Dual<N> sum(0);
+        for (const Dual<N>& l : losses) sum += l;
+        return sum;
+    }
+    fit::NormalEquations normal_equations(std::span<const double> u) const {
+        const auto p = dual_params(u);
+        std::vector<fit::NormalEquations> parts(targets.size());
+        parallel_for(targets.size(), [&](std::uint64_t i) {
+            parts[i] = target_normal_equations<N>(*targets[i], p);
+        });
+        return sum_normal_equations(parts);
+    }
+    int residuals() const {
+        int m = 0;
+        for (const Target* t : targets) m += t->residuals;
+        return m;
+    }
 };
 
+/// Where a model's inversion stands; each stage starts where the previous one ended.
 template <typename P>
-Target make_target(const Capture& capture, const Photo& photo, const P& proposal,
-                   const InvertStage& stage, int vertices, std::uint64_t seed) {
-    const int w = photo.image.width, h = photo.image.height;
-    int d = 1;
-    for (int k = 2; stage.size > 0 && std::max(w, h) / k >= stage.size; ++k)
-        if (w % k == 0 && h % k == 0) d = k;
-    require(photo.camera.width == w && photo.camera.height == h,
-            fmt::format("photo '{}': the camera's film is {}x{}, the image {}x{}",
-                        photo.name, photo.camera.width, photo.camera.height, w, h),
-            "invert");
-    Target t;
-    t.replay = record_photo(capture, photo, proposal, {stage.spp, seed, d, vertices});
-    const int rw = t.replay.width, rh = t.replay.height;
-    t.pixels.assign(std::size_t(rw) * std::size_t(rh), RGB(0));
-    t.mask.assign(t.pixels.size(), 0.0f);
-    for (int y = 0; y < rh; ++y)
-        for (int x = 0; x < rw; ++x) {
-            RGB sum(0);
-            float m = 0;
-            for (int j = 0; j < d; ++j)
-                for (int i = 0; i < d; ++i) {
-                    const auto& p = photo.image(x * d + i, y * d + j);
-                    sum += RGB(p[0], p[1], p[2]);
-                    m += photo.mask ? (
-                             (*photo.mask)(x * d + i, y * d + j)[0] > 0.5f ? 1.0f : 0.0f)
-                                    : 1.0f;
-                }
-            const std::size_t k = std::size_t(y) * std::size_t(rw) + std::size_t(x);
-            t.pixels[k] = sum / float(d * d);
-            t.mask[k] = m / float(d * d) > 0.5f ? 1.0f : 0.0f;
-            for (int c = 0; c < 3; ++c) t.norm += t.mask[k] * sqr(double(t.pixels[k][c]));
-        }
-    require(t.norm > 0,
-            fmt::format("photo '{}' is black where its mask counts", photo.name),
-            "invert");
-    return t;
-}
-
-/// The relative L2 loss of the render of \p params against the photo of \p t.
-template <typename P>
-typename P::Scalar target_loss(const Target& t, const P& params) {
-    using T = typename P::Scalar;
-    const std::vector<Spectrum<T, 3>> img =
-        replay(t.replay, fiber::model_of_t<P>(params));
-    T sum(0);
-    for (std::size_t i = 0; i < img.size(); ++i) {
-        if (t.mask[i] == 0) continue;
-        for (int c = 0; c < 3; ++c) {
-            const T e = img[i][c] - T(t.pixels[i][c]);
-            sum += e * e;
-        }
+struct ModelRun {
+    const InvertOptions& options;
+    P params;
+    ModelFit fit;
+    /// Reports an evaluation at \p params to options.progress.
+    void report(int stage, int iteration, bool refinement, bool validation, double loss,
+                const P& at) const {
+        if (options.progress)
+            options.progress({model_name(FiberParams(at)), stage, iteration, refinement,
+                              validation, loss, at});
     }
-    return sum / T(t.norm);
-}
+    bool stop_requested() const { return options.stop && options.stop->load(); }
+};
 
-/// The Gauss-Newton normal equations of target_loss() in the N unconstrained variables
-/// (the Dual derivatives of \p params): residuals (render - photo) / sqrt(norm).
+/// Levenberg-Marquardt on \p problem from \p u0, at most \p evaluations; each evaluation
+/// reported as (stage, a running iteration count, refinement).
 template <int N, typename P>
-fit::NormalEquations target_normal_equations(const Target& t, const P& params) {
-    const std::vector<Spectrum<Dual<N>, 3>> img =
-        replay(t.replay, fiber::model_of_t<P>(params));
-    Eigen::Matrix<double, N, N> jtj = Eigen::Matrix<double, N, N>::Zero();
-    Eigen::Vector<double, N> jtr = Eigen::Vector<double, N>::Zero();
-    double loss = 0;
-    const double scale = 1 / std::sqrt(t.norm);
-    for (std::size_t i = 0; i < img.size(); ++i) {
-        if (t.mask[i] == 0) continue;
-        for (int c = 0; c < 3; ++c) {
-            const double r = (img[i][c].value() - double(t.pixels[i][c])) * scale;
-            Eigen::Vector<double, N> j;
-            for (int k = 0; k < N; ++k) j[k] = img[i][c].derivatives()[k] * scale;
-            loss += r * r;
-            jtr += r * j;
-            jtj.noalias() += j * j.transpose();
-        }
-    }
-    return {loss, std::vector<double>(jtj.data(), jtj.data() + N * N),
-            std::vector<double>(jtr.data(), jtr.data() + N)};
+fit::LevenbergMarquardtResult refine(const Problem<N, P>& problem, std::vector<double> u0,
+                                     int evaluations, ModelRun<P>& run, int stage,
+                                     int& iteration, bool validation) {
+    fit::LeastSquares least_squares = [&](std::span<const double> u) {
+        fit::NormalEquations sum = problem.normal_equations(u);
+        if (!validation) run.fit.losses.push_back(sum.loss);
+        run.report(stage, iteration++, true, validation, sum.loss, problem.params(u));
+        return sum;
+    };
+    fit::LevenbergMarquardtOptions lm;
+    lm.max_evaluations = evaluations;
+    lm.stop = [&] { return run.stop_requested(); };
+    return fit::minimize_levenberg_marquardt(least_squares, std::move(u0), lm);
 }
 
-/// The capture's photos recorded for replay, photo i from streams of seed + 977 i.
-template <typename P>
-std::vector<Target> make_targets(const Capture& capture, const P& proposal,
-                                 const InvertStage& stage, int vertices,
-                                 std::uint64_t seed) {
-    std::vector<Target> targets;
-    for (std::size_t i = 0; i < capture.photos.size(); ++i)
-        targets.push_back(make_target(capture, capture.photos[i], proposal, stage,
-                                      vertices, seed + 977 * i));
-    return targets;
-}
-
-/// One stage of invert() with N = parameter_count(result.params.scale.form) Dual
-/// derivatives; updates \p result.
-template <int N>
-void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int index,
-               const InvertOptions& options, InvertResult& result) {
-    using D = Dual<N>;
-    const std::vector<fit::ParameterSpec> specs = parameter_specs(result.params);
-    std::vector<double> u0, rates;
-    for (const fit::ParameterSpec& p : specs) {
-        u0.push_back(
-            fit::to_unconstrained(p, std::clamp(p.initial, p.lo + 1e-6, p.hi - 1e-6)));
-        rates.push_back(p.learning_rate);
-    }
-    const fiber::ThreadParams<double, 3> base = result.params;
+/// One stage: Adam, then the refinement; updates \p run's params, loss and losses.
+/// Returns the unconstrained point of the stage's best.
+template <int N, typename P>
+std::vector<double> run_stage(const Problem<N, P>& problem, const InvertStage& stage,
+                              int index, ModelRun<P>& run) {
+    const std::vector<double> u0 = unconstrained_start(problem.specs);
+    std::vector<double> rates;
+    for (const fit::ParameterSpec& p : problem.specs) rates.push_back(p.learning_rate);
     int iteration = 0;
     bool stopped = false;
     std::vector<double> best_u = u0;
     double best_loss = Infinity;
-    // The parameters at u with d/du, and the bookkeeping after each evaluation.
-    auto dual_params = [&](std::span<const double> u) {
-        std::vector<D> du;
-        for (int i = 0; i < N; ++i) du.push_back(make_variable<N>(u[std::size_t(i)], i));
-        return params_at(specs, du, base);
-    };
-    auto evaluated = [&](std::span<const double> u, double loss, bool refinement) {
-        result.losses.push_back(loss);
-        if (options.progress) {
-            const std::vector<double> uv(u.begin(), u.end());
-            options.progress(
-                {index, iteration, refinement, loss, params_at(specs, uv, base)});
-        }
-        ++iteration;
-    };
     fit::Objective objective = [&](std::span<const double> u, std::span<double> grad) {
         // After a stop request Adam sees a flat objective and ends on its plateau test.
-        if (stopped || (options.stop && options.stop->load())) {
+        if (stopped || run.stop_requested()) {
             stopped = true;
             std::fill(grad.begin(), grad.end(), 0.0);
             return best_loss;
         }
-        const auto p = dual_params(u);
-        // The photos in parallel, summed in their order (the same at any thread count).
-        std::vector<D> losses(targets.size());
-        parallel_for(targets.size(),
-                     [&](std::uint64_t i) { losses[i] = target_loss(targets[i], p); });
-        D loss(0);
-        for (const D& l : losses) loss += l;
+        const Dual<N> loss = problem.loss(u);
         for (int i = 0; i < N; ++i) grad[std::size_t(i)] = loss.derivatives()[i];
         if (loss.value() < best_loss) {
             best_loss = loss.value();
             best_u.assign(u.begin(), u.end());
         }
-        evaluated(u, loss.value(), false);
+        run.fit.losses.push_back(loss.value());
+        run.report(index, iteration++, false, false, loss.value(), problem.params(u));
         return loss.value();
     };
     fit::AdamOptions adam;
@@ -245,72 +160,210 @@ void run_stage(const std::vector<Target>& targets, const InvertStage& stage, int
     fit::AdamResult r = fit::minimize_adam(objective, u0, rates, adam);
     if (stopped) r.u = best_u, r.loss = best_loss;
     if (!stopped && stage.refinements > 0) {
-        fit::LeastSquares least_squares = [&](std::span<const double> u) {
-            const auto p = dual_params(u);
-            std::vector<fit::NormalEquations> parts(targets.size());
-            parallel_for(targets.size(), [&](std::uint64_t i) {
-                parts[i] = target_normal_equations<N>(targets[i], p);
-            });
-            fit::NormalEquations sum = parts.front();
-            for (std::size_t i = 1; i < parts.size(); ++i) {
-                sum.loss += parts[i].loss;
-                for (std::size_t k = 0; k < sum.jtj.size(); ++k)
-                    sum.jtj[k] += parts[i].jtj[k];
-                for (std::size_t k = 0; k < sum.jtr.size(); ++k)
-                    sum.jtr[k] += parts[i].jtr[k];
-            }
-            evaluated(u, sum.loss, true);
-            return sum;
-        };
-        fit::LevenbergMarquardtOptions lm;
-        lm.max_evaluations = stage.refinements;
-        lm.stop = [&] { return options.stop && options.stop->load(); };
         // Starts with an evaluation at r.u: its best is never worse than Adam's.
         const fit::LevenbergMarquardtResult polished =
-            fit::minimize_levenberg_marquardt(least_squares, r.u, lm);
-        stopped = lm.stop();
+            refine(problem, r.u, stage.refinements, run, index, iteration, false);
+        stopped = run.stop_requested();
         if (polished.loss < r.loss) r.u = polished.u, r.loss = polished.loss;
     }
-    result.iterations += iteration;
-    result.params = params_at(specs, r.u, base);
-    result.loss = r.loss;
-    result.complete = !stopped;
+    run.fit.iterations += iteration;
+    run.params = problem.params(r.u);
+    run.fit.loss = r.loss;
+    run.fit.complete = !stopped;
+    return r.u;
+}
+
+/// The standard errors and loose directions of \p problem's parameters at \p u.
+template <int N, typename P>
+Uncertainty uncertainty_at(const Problem<N, P>& problem, std::span<const double> u) {
+    const fit::NormalEquations normal = problem.normal_equations(u);
+    const auto p = problem.dual_params(u);
+    std::vector<double> x, dx_du;
+    for (const Dual<N>& v : inverted_values(p, problem.free_eta)) {
+        x.push_back(v.value());
+        for (int k = 0; k < N; ++k) dx_du.push_back(v.derivatives()[k]);
+    }
+    return uncertainty(normal, problem.residuals(), problem.specs, x, dx_du);
+}
+
+/// Each training photo refitted without it from \p u (the fit on all photos; at most
+/// options.validation_refinements Levenberg-Marquardt evaluations) and compared with the
+/// refit: how well the model predicts a view it was not fitted to. (A direction only
+/// the held-back photo determines keeps its value from the full fit.)
+template <int N, typename P>
+std::vector<ViewError> rotation_errors(const Problem<N, P>& problem,
+                                       std::span<const double> u,
+                                       const std::vector<Photo>& photos, int stage,
+                                       ModelRun<P>& run) {
+    std::vector<ViewError> errors;
+    int iteration = 0;
+    for (std::size_t i = 0; i < problem.targets.size() && !run.stop_requested(); ++i) {
+        Problem<N, P> without = problem;
+        without.targets.erase(without.targets.begin() + std::ptrdiff_t(i));
+        const fit::LevenbergMarquardtResult r =
+            refine(without, {u.begin(), u.end()}, run.options.validation_refinements, run,
+                   stage, iteration, true);
+        errors.push_back({photos[i].name, std::sqrt(target_loss(*problem.targets[i],
+                                                                without.params(r.u)))});
+    }
+    return errors;
+}
+
+/// The options' starting point for model P.
+template <typename P>
+P initial_params(const InvertOptions& options) {
+    if constexpr (std::is_same_v<P, ThreadP>)
+        return with_scale_form(options.initial, options.scale);
+    else
+        return options.initial_chiang;
+}
+
+/// One model's inversion (stages, uncertainty, validation).
+template <typename P>
+ModelFit invert_model(const Capture& capture, const InvertOptions& options,
+                      bool rotation) {
+    ModelRun<P> run{options, initial_params<P>(options), {}};
+    const int n = inverted_count(run.params, options.free_eta);
+    with_dual_size<P>(n, [&](auto size) {
+        constexpr int N = decltype(size)::value;
+        Problem<N, P> problem;
+        problem.free_eta = options.free_eta;
+        std::vector<Target> targets;
+        std::vector<double> u;
+        for (std::size_t s = 0; s < options.stages.size() && run.fit.complete; ++s) {
+            const InvertStage& stage = options.stages[s];
+            // Each stage's bounce directions are proposed from its starting parameters.
+            targets =
+                make_targets(capture, capture.photos, fiber::make_bcsdf(run.params),
+                             stage.size, stage.spp, options.vertices, options.seed + s);
+            problem.targets.clear();
+            for (const Target& t : targets) problem.targets.push_back(&t);
+            problem.specs = parameter_specs(run.params, options.free_eta);
+            problem.base = run.params;
+            u = run_stage(problem, stage, int(s), run);
+        }
+        if (!run.fit.complete) return;
+        run.fit.uncertainty = uncertainty_at(problem, u);
+        const int last = int(options.stages.size()) - 1;
+        if (options.heldout) {
+            const InvertStage& stage = options.stages.back();
+            const std::vector<Target> held = make_targets(
+                *options.heldout, options.heldout->photos, fiber::make_bcsdf(run.params),
+                stage.size, std::max(stage.spp, 64), options.vertices,
+                options.seed + 5000);
+            for (std::size_t i = 0; i < held.size(); ++i)
+                run.fit.validation.push_back(
+                    {options.heldout->photos[i].name,
+                     std::sqrt(target_loss(held[i], run.params))});
+        } else if (rotation && targets.size() >= 2) {
+            run.fit.validation = rotation_errors(problem, u, capture.photos, last, run);
+            run.fit.rotation = true;
+            run.fit.complete = !run.stop_requested();
+        }
+    });
+    run.fit.params = run.params;
+    return run.fit;
+}
+
+/// What the photos' lighting and the fit's loose directions leave undetermined.
+std::vector<std::string> warnings(const Capture& capture, const ModelFit& fit) {
+    std::vector<std::string> out;
+    const ThreadAxis axis = thread_axis(capture.thread);
+    bool backlit = false;
+    for (const Photo& p : capture.photos) backlit = backlit || is_backlit(axis, p);
+    if (!backlit)
+        out.push_back(
+            "no backlit photo: TT absorption is not determined; add a photo lit from "
+            "behind");
+    for (const LooseDirection& d : fit.uncertainty.loose)
+        out.push_back(fmt::format("the photos do not determine {} ({})", d.describe(),
+                                  model_name(fit.params)));
+    return out;
 }
 
 }  // namespace
 
-std::vector<std::string> parameter_names(fiber::ScaleForm form) {
-    return fiber::parameter_names(
-        with_scale_form(fiber::ThreadParams<double, 3>{}, form));
+std::string_view model_name(const FiberParams& params) {
+    return std::holds_alternative<ThreadP>(params) ? "thread" : "chiang";
 }
 
-double capture_loss(const Capture& capture, const fiber::ThreadParams<double, 3>& params,
+render::Material fiber_material(const FiberParams& params) {
+    return std::visit(
+        [](const auto& p) {
+            return render::Material{render::FiberMaterial{fiber::make_bcsdf(p)}};
+        },
+        params);
+}
+
+std::string_view model_choice_name(ModelChoice choice) {
+    switch (choice) {
+        case ModelChoice::Thread:
+            return "thread";
+        case ModelChoice::Chiang:
+            return "chiang";
+        case ModelChoice::Auto:
+            return "auto";
+    }
+    return "auto";
+}
+
+ModelChoice parse_model_choice(std::string_view name) {
+    for (ModelChoice c : {ModelChoice::Thread, ModelChoice::Chiang, ModelChoice::Auto})
+        if (model_choice_name(c) == name) return c;
+    throw Error(fmt::format("unknown model '{}' (expected thread, chiang or auto)", name),
+                "invert");
+}
+
+double ModelFit::validation_error() const {
+    if (validation.empty()) return std::numeric_limits<double>::quiet_NaN();
+    double sum = 0;
+    for (const ViewError& v : validation) sum += v.relative_rms;
+    return sum / double(validation.size());
+}
+
+std::vector<std::string> parameter_names(fiber::ScaleForm form) {
+    return fiber::parameter_names(with_scale_form(ThreadP{}, form));
+}
+
+double capture_loss(const Capture& capture, const FiberParams& params,
                     const InvertStage& stage, int vertices, std::uint64_t seed) {
+    const fiber::Bcsdf proposal =
+        std::visit([](const auto& p) { return fiber::make_bcsdf(p); }, params);
     double loss = 0;
-    for (const Target& t : make_targets(capture, params, stage, vertices, seed))
-        loss += target_loss(t, params);
+    for (const Target& t : make_targets(capture, capture.photos, proposal, stage.size,
+                                        stage.spp, vertices, seed))
+        loss += std::visit([&](const auto& p) { return target_loss(t, p); }, params);
     return loss;
 }
 
 InvertResult invert(const Capture& capture, const InvertOptions& options) {
     require(!capture.photos.empty(), "the capture has no photos", "invert");
     require(!options.stages.empty(), "no inversion stages", "invert");
-    InvertResult result;
-    result.params = with_scale_form(options.initial, options.scale);
-    for (std::size_t s = 0; s < options.stages.size() && result.complete; ++s) {
-        const InvertStage& stage = options.stages[s];
+    for (const InvertStage& stage : options.stages)
         require(stage.iterations >= 1 && stage.iterations <= 100000,
                 "stage iterations must be in [1, 100000]", "invert");
-        // Each stage's bounce directions are proposed from its starting parameters.
-        const std::vector<Target> targets = make_targets(
-            capture, result.params, stage, options.vertices, options.seed + s);
-        if (options.scale == fiber::ScaleForm::Constant)
-            run_stage<parameter_count(fiber::ScaleForm::Constant)>(targets, stage, int(s),
-                                                                   options, result);
-        else
-            run_stage<parameter_count(fiber::ScaleForm::Eq5)>(targets, stage, int(s),
-                                                              options, result);
+    if (options.heldout)
+        require(!options.heldout->photos.empty(), "the held-out capture has no photos",
+                "invert");
+    InvertResult result;
+    const bool automatic = options.model == ModelChoice::Auto;
+    if (options.model != ModelChoice::Chiang)
+        result.fits.push_back(invert_model<ThreadP>(capture, options, automatic));
+    if (options.model == ModelChoice::Chiang
+        || (automatic && result.fits.back().complete))
+        result.fits.push_back(invert_model<ChiangP>(capture, options, automatic));
+    result.complete = result.fits.back().complete;
+    if (automatic && result.fits.size() == 2 && result.complete) {
+        const double a = result.fits[0].validation_error(),
+                     b = result.fits[1].validation_error();
+        // Without validation photos (one photo, no heldout) the training losses decide.
+        result.chosen = std::isnan(a) || std::isnan(b)
+                            ? (result.fits[1].loss < result.fits[0].loss ? 1 : 0)
+                            : (b < a ? 1 : 0);
+    } else {
+        result.chosen = result.fits.size() - 1;
     }
+    if (result.complete) result.warnings = warnings(capture, result.best());
     return result;
 }
 

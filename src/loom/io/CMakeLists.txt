@@ -27,6 +27,7 @@ add_library(loom_io STATIC
     formats/wif_file.cpp         formats/wif_file.h
     # Loom's own JSON documents, each schema's reader and writer in one file
     schemas/capture_json.cpp     schemas/capture_json.h
+    schemas/fiber_json.cpp       schemas/fiber_json.h
     schemas/fit_json.cpp         schemas/fit_json.h
     schemas/json_read.cpp        schemas/json_read.h
     schemas/patch_json.cpp       schemas/patch_json.h

@@ -9,6 +9,7 @@
 #include <loom/io/fiber_models.h>
 #include <loom/io/scene/scene_bsdfs.h>
 #include <loom/io/scene/scene_properties.h>
+#include <loom/io/schemas/fiber_json.h>
 #include <loom/io/schemas/json_read.h>
 
 namespace loom::io {
@@ -41,6 +42,14 @@ RGB hair_absorption(const SceneObject& bsdf, Float beta_n) {
     const Float eu = Float(bsdf.get_float("eumelanin", 1.3));
     const Float pheo = Float(bsdf.get_float("pheomelanin", 0.2));
     return checked(bsdf, [&] { return fiber::sigma_a_from_melanin(eu, pheo); });
+}
+
+/// The longitudinal roughnesses of \p p times \p factor.
+void scale_longitudinal_roughness(fiber::ThreadParams<double, 3>& p, double factor) {
+    for (double& a : p.beta_m) a *= factor;
+}
+void scale_longitudinal_roughness(fiber::ChiangParams<double, 3>& p, double factor) {
+    p.beta_m *= factor;
 }
 
 /// The fiber material of \p bsdf if its type is \p Model's name.
@@ -94,16 +103,20 @@ nlohmann::ordered_json FiberModelIo<fiber::ChiangBcsdf<Float, 3>>::to_json(
 
 render::Material FiberModelIo<fiber::ThreadBcsdf<Float, 3>>::build(
     const SceneObject& bsdf) {
-    fiber::ThreadParams<double, 3> p = read_thread_file(existing_file(bsdf));
-    if (has(bsdf, "sigma_a")) {
-        const RGB sigma_a = bsdf.get_rgb("sigma_a");
-        for (int i = 0; i < 3; ++i) p.sigma_a[i] = double(sigma_a[i]);
-    }
-    // alpha_scale multiplies the three longitudinal roughnesses (supplement Fig. 12's
-    // sweep); the model then checks that they stay in [0.01, 1].
+    inverse::FiberParams fiber_params = read_fiber_file(existing_file(bsdf));
+    // alpha_scale multiplies the longitudinal roughnesses (supplement Fig. 12's sweep);
+    // the model then checks that they stay in [0.01, 1].
     const double alpha_scale = bsdf.get_float("alpha_scale", 1.0);
-    for (double& a : p.beta_m) a *= alpha_scale;
-    return checked(bsdf, [&] { return render::FiberMaterial{fiber::make_bcsdf(p)}; });
+    std::visit(
+        [&](auto& p) {
+            if (has(bsdf, "sigma_a")) {
+                const RGB sigma_a = bsdf.get_rgb("sigma_a");
+                for (int i = 0; i < 3; ++i) p.sigma_a[i] = double(sigma_a[i]);
+            }
+            scale_longitudinal_roughness(p, alpha_scale);
+        },
+        fiber_params);
+    return checked(bsdf, [&] { return inverse::fiber_material(fiber_params); });
 }
 
 std::string FiberModelIo<fiber::ThreadBcsdf<Float, 3>>::bsdf_xml(std::string_view id,

@@ -48,14 +48,15 @@ struct FiberModelIo<fiber::ChiangBcsdf<Float, 3>> {
     static nlohmann::ordered_json to_json(const Params& p);
 };
 
-/// Loom's `thread`: the thread BCSDF of a `loom.thread/1` file (fit_json.h).
+/// \brief Loom's `thread`: the fiber model of a `loom.thread/1` file, a thread BCSDF
+/// (fit_json.h) or an inverted Chiang fiber (fiber_json.h).
 template <>
 struct FiberModelIo<fiber::ThreadBcsdf<Float, 3>> {
     using Params = fiber::ThreadParams<double, 3>;
 
-    /// \brief The thread of \p bsdf's file, its sigma_a replaced if given and its
-    /// longitudinal roughnesses times alpha_scale. Throws Error for a missing or invalid
-    /// file, or a value out of range.
+    /// \brief The thread or fiber of \p bsdf's file, its sigma_a replaced if given and
+    /// its longitudinal roughnesses times alpha_scale. Throws Error for a missing or
+    /// invalid file, or a value out of range.
     static render::Material build(const SceneObject& bsdf);
 
     /// \brief The `thread` bsdf with id \p id that reads the `loom.thread/1` file \p file

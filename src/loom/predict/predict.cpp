@@ -81,7 +81,7 @@ Prediction predict(const inverse::Capture& capture, const PredictOptions& option
     report(PredictStep::Woven, p);
 
     // 3. The cloth on the cylinder, and the cloth of the reference yarns.
-    const render::Material thread = thread_material(p.inversion.params);
+    const render::Material thread = inverse::fiber_material(p.inversion.best().params);
     p.scene = cloth_scene(options.cylinder,
                           cylinder_fabric(options.cylinder, p.weave.patch, p.weave.plies),
                           thread, thread);

@@ -41,7 +41,7 @@ struct Prediction {
     double invert_seconds = 0;
     yarn::Weave weave;
     double weave_seconds = 0;
-    render::Scene scene;         ///< the cloth on the cylinder, in the inverted thread
+    render::Scene scene;         ///< the cloth on the cylinder, in the inverted model
     render::RenderResult cloth;  ///< its render, seed 1 (partial if stopped)
     std::optional<ReferenceCloth> reference;
     bool complete = false;  ///< false: stopped (options.invert.stop) before the end
@@ -72,13 +72,14 @@ std::optional<ReferenceCloth> compare_reference(
     const render::Scene& scene, const render::Image& cloth,
     const std::array<render::Material, 2>& reference, const std::atomic<bool>* stop);
 
-/// \brief `loom predict` as values (Xia et al. sec. 5): the thread BCSDF inverted from
-/// \p capture's photos, a patch woven in options.pattern (flatness 0.6, relaxed, two
-/// plies per yarn), the cloth of that patch in the inverted thread on options.cylinder,
-/// rendered with seed 1, and, with options.reference_yarns, the same cloth in those
-/// yarns compared with it. \p on_step runs after every finished step. Throws Error for an
-/// unknown pattern or out-of-range settings; returns with complete false where
-/// options.invert.stop ended it (the steps before it finished and reported).
+/// \brief `loom predict` as values (Xia et al. sec. 5): the fiber model inverted from
+/// \p capture's photos (options.invert.model: the thread BCSDF, a Chiang fiber, or the
+/// one that validates better), a patch woven in options.pattern (flatness 0.6, relaxed,
+/// two plies per yarn), the cloth of that patch in the inverted model on
+/// options.cylinder, rendered with seed 1, and, with options.reference_yarns, the same
+/// cloth in those yarns compared with it. \p on_step runs after every finished step.
+/// Throws Error for an unknown pattern or out-of-range settings; returns with complete
+/// false where options.invert.stop ended it (the steps before it finished and reported).
 Prediction predict(const inverse::Capture& capture, const PredictOptions& options,
                    const PredictHook& on_step = {});
 

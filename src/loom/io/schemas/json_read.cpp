@@ -35,4 +35,12 @@ nlohmann::json read_json_document(const std::filesystem::path& path,
                 where);
 }
 
+std::array<double, 3> number_triple(const nlohmann::json& j, const char* key,
+                                    const std::string& where) {
+    const nlohmann::json v = field<nlohmann::json>(j, key, where);
+    if (!v.is_array() || v.size() != 3)
+        throw Error(fmt::format("field '{}' must hold 3 numbers", key), where);
+    return field<std::array<double, 3>>(j, key, where);
+}
+
 }  // namespace loom::io

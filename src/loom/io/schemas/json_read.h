@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <charconv>
 #include <filesystem>
 #include <initializer_list>
@@ -44,6 +45,11 @@ V optional_field(const nlohmann::json& j, const char* key, V fallback,
                  const std::string& where) {
     return j.contains(key) ? field<V>(j, key, where) : fallback;
 }
+
+/// \brief The field \p key of \p j as exactly three numbers (one per lobe or channel);
+/// throws Error (at \p where) otherwise.
+std::array<double, 3> number_triple(const nlohmann::json& j, const char* key,
+                                    const std::string& where);
 
 /// \brief The double whose shortest decimal text is \p x's, for writing a float into
 /// JSON: 0.1f is written 0.1, not 0.100000001.
