@@ -231,6 +231,9 @@ def json_seeds():
         "beta": [0.9, 0.8, 0.3],
         "scale": {"form": "eq5", "r0a": 0.5, "r0b": 1.0, "r0c": 0.2, "r1a": 0.3,
                   "r2a": 0.1, "r2b": 1.0, "r2c": 0.2}}))
+    seed("thread", "chiang.json", compact({
+        "schema": "loom.thread/1", "model": "chiang", "eta": 1.55,
+        "sigma_a": [0.3, 0.7, 1.4], "beta_m": 0.25, "beta_n": 0.4, "tilt_deg": 3.0}))
 
     params = {"thread_radius": 1.0, "eta": 1.55, "fiber_radius": 0.05}
     seed("sim2d", "two_angles.json", compact({

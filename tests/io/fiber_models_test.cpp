@@ -10,6 +10,7 @@
 
 #include <loom/core/error.h>
 #include <loom/io/fiber_models.h>
+#include <loom/io/schemas/fiber_json.h>
 
 #include "support/temp_dir.h"
 
@@ -120,6 +121,33 @@ TEST(FiberModels, ThreadXmlAndJsonReadBackToTheirParameters) {
         model_of<fiber::ThreadBcsdf<Float, 3>>(ThreadIo::build(*bsdf)).params();
     EXPECT_EQ(fiber::pack(built), fiber::pack(fiber::cast_params<Float>(t)));
     EXPECT_EQ(built.eta, Float(t.eta));
+}
+
+// The thread bsdf renders an inverted Chiang fiber's loom.thread/1 file too, with the
+// same overrides: sigma_a replaced, the longitudinal roughness times alpha_scale.
+TEST(FiberModels, ThreadBsdfRendersAChiangFiberFile) {
+    TempDir dir("fiber_models_chiang_file");
+    fiber::ChiangParams<double, 3> c;
+    c.sigma_a = Spectrum<double, 3>(0.3, 0.6, 0.9);
+    c.beta_m = 0.2;
+    c.beta_n = 0.35;
+    c.alpha = 3;
+    dir.write("fiber.json", fiber_to_json(c, {}).dump());
+    const auto plain =
+        parsed_bsdf(ThreadIo::bsdf_xml("yarn", "fiber.json"), dir.path(), "yarn");
+    const fiber::ChiangParams<Float, 3> built =
+        model_of<fiber::ChiangBcsdf<Float, 3>>(ThreadIo::build(*plain)).params();
+    EXPECT_EQ(fiber::pack(built), fiber::pack(fiber::cast_params<Float>(c)));
+    const auto overridden = parsed_bsdf(
+        R"(<bsdf type="thread" id="yarn"><string name="filename" value="fiber.json"/>
+           <rgb name="sigma_a" value="1, 2, 3"/><float name="alpha_scale" value="2"/>
+           </bsdf>)",
+        dir.path(), "yarn");
+    const fiber::ChiangParams<Float, 3> o =
+        model_of<fiber::ChiangBcsdf<Float, 3>>(ThreadIo::build(*overridden)).params();
+    EXPECT_EQ(o.sigma_a, RGB(1, 2, 3));
+    EXPECT_FLOAT_EQ(o.beta_m, 0.4f);
+    EXPECT_FLOAT_EQ(o.beta_n, 0.35f);
 }
 
 TEST(FiberModels, ChiangJsonHoldsTheShortestDecimals) {
