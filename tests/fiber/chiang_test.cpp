@@ -4,6 +4,7 @@
 
 #include <loom/core/rng.h>
 #include <loom/fiber/chiang.h>
+#include <loom/fiber/thread.h>
 #include <loom/math/sampling.h>
 
 namespace loom::fiber {
@@ -255,6 +256,31 @@ TEST(Chiang, HighlightLandsOnTheLitSide) {
     }
     EXPECT_GT(best_h_offset, 0.2);  // the mirror normal is at y = sin(22.5 deg) = 0.38
     EXPECT_LT(best_h_offset, 0.6);
+}
+
+// The thread BCSDF's tilt (thread.h) moves its R lobe exactly as Chiang's: with only R
+// carrying energy (lambda = (1, 0, 0); Chiang's transmitted lobes absorbed away), the
+// thread is Chiang's fiber divided by its Fresnel factor, at every tilt.
+TEST(Chiang, TheThreadsTiltedRLobeIsChiangs) {
+    Rng rng(40, 0);
+    for (double tilt : {0.0, 2.0, 4.0, -3.0, 10.0}) {
+        ThreadParams<double, 3> p;
+        p.beta_m[0] = 0.25, p.beta_n[0] = 0.4, p.scale.lambda = {1, 0, 0};
+        p.tilt = tilt;
+        ChiangParams<double, 3> c;
+        c.beta_m = 0.25, c.beta_n = 0.4, c.alpha = tilt, c.sigma_a = S(1e5);
+        ThreadBcsdf<double, 3> t(p);
+        ChiangBcsdf<double, 3> chiang(c);
+        for (int i = 0; i < 300; ++i) {
+            const V wo = random_direction(rng), wi = random_direction(rng);
+            const double h = 2 * rng.uniform_double() - 1;
+            const double f = chiang.attenuation(h, wo)[0][0];
+            ASSERT_EQ(chiang.attenuation(h, wo)[1], S(0.0));
+            const double mn = chiang.eval(h, wo, wi)[0] / f;  // Chiang's M_0 N_0
+            EXPECT_NEAR(t.eval(h, wo, wi)[0], mn, 1e-12 * mn) << tilt;
+            EXPECT_NEAR(t.pdf(h, wo, wi), chiang.pdf(h, wo, wi), 1e-12 * mn) << tilt;
+        }
+    }
 }
 
 }  // namespace loom::fiber

@@ -82,15 +82,16 @@ void expect_boxes_valid(const P& params) {
 TEST(NamedParameters, ThreadNamesAreUniqueInTheInversionsOrder) {
     expect_names_unique(Thread{});
     expect_names_unique(eq5_thread());
-    EXPECT_EQ(parameter_names(Thread{}),
-              (std::vector<std::string>{"sigma_a_r", "sigma_a_g", "sigma_a_b", "alpha_0",
-                                        "alpha_1", "alpha_2", "beta_0", "beta_1",
-                                        "beta_2", "lambda_0", "lambda_1", "lambda_2"}));
+    EXPECT_EQ(
+        parameter_names(Thread{}),
+        (std::vector<std::string>{"sigma_a_r", "sigma_a_g", "sigma_a_b", "alpha_0",
+                                  "alpha_1", "alpha_2", "beta_0", "beta_1", "beta_2",
+                                  "tilt", "lambda_0", "lambda_1", "lambda_2"}));
     const std::vector<std::string> eq5 = parameter_names(eq5_thread());
     EXPECT_EQ(
-        std::vector<std::string>(eq5.begin() + 9, eq5.end()),
+        std::vector<std::string>(eq5.begin() + 10, eq5.end()),
         (std::vector<std::string>{"r0a", "r0b", "r0c", "r1a", "r2a", "r2b", "r2c"}));
-    static_assert(free_parameter_count(Thread{}) == 12);
+    static_assert(free_parameter_count(Thread{}) == 13);
 }
 
 TEST(NamedParameters, ChiangNamesAreUnique) {
@@ -115,7 +116,7 @@ TEST(NamedParameters, PackThenUnpackGivesTheSameParameters) {
 
 TEST(NamedParameters, UnpackRejectsAVectorOfAnotherSize) {
     Thread t;
-    const std::vector<double> x(11, 0.5);
+    const std::vector<double> x(12, 0.5);
     EXPECT_THROW(unpack(t, std::span<const double>(x)), Error);
 }
 
@@ -125,6 +126,8 @@ TEST(NamedParameters, NamesSetTheFieldsTheyName) {
     ASSERT_TRUE(set_param(t, "alpha_1", 0.42));
     ASSERT_TRUE(set_param(t, "beta_2", 0.13));
     ASSERT_TRUE(set_param(t, "lambda_0", 0.31));
+    ASSERT_TRUE(set_param(t, "tilt", -2.5));
+    EXPECT_EQ(t.tilt, -2.5);
     EXPECT_EQ(t.sigma_a[1], 0.7);
     EXPECT_EQ(t.beta_m[1], 0.42);
     EXPECT_EQ(t.beta_n[2], 0.13);

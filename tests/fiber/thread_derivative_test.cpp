@@ -16,10 +16,10 @@ namespace loom::fiber {
 
 namespace {
 // eta, sigma_a (r, g, b), beta_m[0..2], beta_n[0..2], lambda[0..2] (constant form),
-// r0a, r0b, r0c, r1a, r2a, r2b, r2c (eq. 5 form), h.
-constexpr int k_vars = 21;
+// r0a, r0b, r0c, r1a, r2a, r2b, r2c (eq. 5 form), tilt (degrees), h.
+constexpr int k_vars = 22;
 constexpr int k_eta = 0, k_sigma = 1, k_beta_m = 4, k_beta_n = 7, k_lambda = 10,
-              k_eq5 = 13, k_h = 20;
+              k_eq5 = 13, k_tilt = 20, k_h = 21;
 using D = Dual<k_vars>;
 using Values = std::array<double, k_vars>;
 
@@ -33,6 +33,7 @@ ThreadParams<T, 3> params_from(const std::array<T, k_vars>& x, ScaleForm form) {
         p.beta_n[i] = x[k_beta_n + i];
         p.scale.lambda[i] = x[k_lambda + i];
     }
+    p.tilt = x[k_tilt];
     p.scale.form = form;
     p.scale.r0a = x[k_eq5], p.scale.r0b = x[k_eq5 + 1], p.scale.r0c = x[k_eq5 + 2];
     p.scale.r1a = x[k_eq5 + 3];
@@ -54,7 +55,7 @@ std::array<T, 4> outputs(const std::array<T, k_vars>& x, ScaleForm form,
 /// are ignored: their derivatives must be exactly 0).
 bool used(int i, ScaleForm form) {
     if (i >= k_lambda && i < k_eq5) return form == ScaleForm::Constant;
-    if (i >= k_eq5 && i < k_h) return form == ScaleForm::Eq5;
+    if (i >= k_eq5 && i < k_tilt) return form == ScaleForm::Eq5;
     return true;
 }
 
@@ -121,7 +122,7 @@ void check_point(const Values& x, ScaleForm form, const Vec3<double>& wo) {
 /// The variables with scale factors \p lambda and eq. 5 coefficients \p eq5.
 Values values(double eta, std::array<double, 3> sigma, std::array<double, 3> beta_m,
               std::array<double, 3> beta_n, std::array<double, 3> lambda,
-              std::array<double, 7> eq5, double h) {
+              std::array<double, 7> eq5, double tilt, double h) {
     Values x{};
     x[k_eta] = eta;
     for (int i = 0; i < 3; ++i) {
@@ -131,6 +132,7 @@ Values values(double eta, std::array<double, 3> sigma, std::array<double, 3> bet
         x[k_lambda + i] = lambda[i];
     }
     for (int i = 0; i < 7; ++i) x[k_eq5 + i] = eq5[i];
+    x[k_tilt] = tilt;
     x[k_h] = h;
     return x;
 }
@@ -141,11 +143,12 @@ const std::array<double, 7> k_moderate_eq5 = {-0.2, 0.3, 0.1, 0.5, 2, 5, 0.02};
 const std::array<double, 7> k_large_eq5 = {0.1, 0.2, 0.15, 0.4, 1, 0.2, 0.05};
 }  // namespace
 
-// Scale factors below the energy guard: d/d lambda_p is M_tp N_tp (times T_r).
+// Scale factors below the energy guard: d/d lambda_p is M_tp N_tp (times T_r). The tilt's
+// derivative is checked at 0 (eq. 4 itself) here and at +-2..10 degrees below.
 TEST(ThreadDerivatives, MatchFiniteDifferencesWithConstantLambdas) {
     // alpha_0 = 0.2 puts the R lobe in the log-domain d'Eon branch (v < 0.1).
     check_point(values(1.55, {0.3, 0.6, 1.2}, {0.2, 0.4, 0.6}, {0.35, 0.5, 0.45},
-                       {0.2, 0.5, 0.25}, k_moderate_eq5, 0.3),
+                       {0.2, 0.5, 0.25}, k_moderate_eq5, 0, 0.3),
                 ScaleForm::Constant, direction_from_angles(0.4, 0.2));
 }
 
@@ -153,16 +156,16 @@ TEST(ThreadDerivatives, MatchFiniteDifferencesWithConstantLambdas) {
 // of the least absorbing channel: its derivatives flow through that too.
 TEST(ThreadDerivatives, MatchFiniteDifferencesThroughTheEnergyGuard) {
     check_point(values(1.45, {0.1, 0.5, 1.0}, {0.5, 0.3, 0.7}, {0.4, 0.6, 0.3},
-                       {0.5, 0.8, 0.4}, k_moderate_eq5, -0.55),
+                       {0.5, 0.8, 0.4}, k_moderate_eq5, 2, -0.55),
                 ScaleForm::Constant, direction_from_angles(-0.2, -1.0));
 }
 
 TEST(ThreadDerivatives, MatchFiniteDifferencesWithEq5) {
     check_point(values(1.6, {0.2, 0.4, 0.8}, {0.3, 0.45, 0.6}, {0.3, 0.4, 0.5},
-                       {0.2, 0.6, 0.2}, k_moderate_eq5, 0.1),
+                       {0.2, 0.6, 0.2}, k_moderate_eq5, 4, 0.1),
                 ScaleForm::Eq5, direction_from_angles(0.6, 0.0));
     check_point(values(1.5, {0.05, 0.3, 0.9}, {0.35, 0.5, 0.4}, {0.5, 0.3, 0.6},
-                       {0.2, 0.6, 0.2}, k_large_eq5, -0.7),
+                       {0.2, 0.6, 0.2}, k_large_eq5, -3, -0.7),
                 ScaleForm::Eq5, direction_from_angles(-0.9, 0.5));
 }
 
@@ -183,7 +186,7 @@ TEST(ThreadDerivatives, MatchFiniteDifferencesAtRandomConfigurations) {
             {0.15 + 0.8 * u(), 0.15 + 0.8 * u(), 0.15 + 0.8 * u()},
             {0.15 + 0.8 * u(), 0.15 + 0.8 * u(), 0.15 + 0.8 * u()},
             {0.05 + big * 0.4 * u(), 0.1 + big * 0.5 * u(), 0.05 + big * 0.4 * u()}, eq5,
-            1.8 * u() - 0.9);
+            20 * u() - 10, 1.8 * u() - 0.9);
         const Vec3<double> wo =
             sample_uniform_sphere(Point2<double>{0.05 + 0.9 * u(), u()});
         ThreadBcsdf<double, 3> t(params_from(x, form));

@@ -1,6 +1,6 @@
 // Sampling of the thread BCSDF against its density: chi-square goodness of fit on the
-// sphere (as chiang_sampling_test.cpp), the power of that test, and the normalisation of
-// pdf().
+// sphere (as chiang_sampling_test.cpp), untilted and tilted, the power of that test, and
+// the normalisation of pdf().
 
 #include <array>
 #include <cmath>
@@ -22,6 +22,7 @@ using L3 = std::array<double, 3>;
 struct Case {
     L3 alpha, beta, lambda;
     double sigma_a, h, theta_o_deg;
+    double tilt = 0;  ///< degrees
 };
 
 ThreadBcsdf<double, 3> make(const Case& k) {
@@ -31,6 +32,7 @@ ThreadBcsdf<double, 3> make(const Case& k) {
     p.scale.form = ScaleForm::Constant;
     p.scale.lambda = k.lambda;
     p.sigma_a = S(k.sigma_a, 2 * k.sigma_a, 4 * k.sigma_a);
+    p.tilt = k.tilt;
     return ThreadBcsdf<double, 3>(p);
 }
 
@@ -77,6 +79,21 @@ TEST(ThreadSampling, SampleMatchesPdfChiSquare) {
     }
 }
 
+// The same cases with the cuticle tilt at 2 and 4 degrees: theta_i is drawn about each
+// lobe's tilted angle, as pdf() evaluates it.
+TEST(ThreadSampling, TiltedSampleMatchesPdfChiSquare) {
+    const double level = test::sidak_level(0.01, 2 * int(std::size(k_cases)));
+    std::uint64_t seed = 220;
+    for (double tilt : {2.0, 4.0})
+        for (Case k : k_cases) {
+            k.tilt = tilt;
+            auto r = chi2_for(k, 400000, 40, 80, ++seed);
+            EXPECT_GT(r.p_value, level)
+                << "tilt " << tilt << " alpha " << k.alpha[0] << " h " << k.h
+                << " theta_o " << k.theta_o_deg << ": " << r.summary;
+        }
+}
+
 // Deliberately wrong densities must fail the same test: a 20 % rougher TT azimuth, and
 // lobe probabilities from other lambdas (same lobe shapes).
 TEST(ThreadSampling, ChiSquareDetectsAWrongPdf) {
@@ -96,28 +113,30 @@ TEST(ThreadSampling, ChiSquareDetectsAWrongPdf) {
 }
 
 // int pdf d omega = 1 by Monte Carlo over uniform directions, within 4 standard errors,
-// for each case above.
+// for each case above at tilt 0, 2 and 4 degrees.
 TEST(ThreadSampling, PdfIntegratesToOne) {
     Rng rng(300, 0);
-    for (const Case& k : k_cases) {
-        ThreadBcsdf<double, 3> t = make(k);
-        const V wo = direction_from_angles(radians(k.theta_o_deg), -1.1);
-        const int n = 1 << 18;
-        double sum = 0, sum_sq = 0;
-        for (int i = 0; i < n; ++i) {
-            const V wi = sample_uniform_sphere(
-                Point2<double>{rng.uniform_double(), rng.uniform_double()});
-            const double x = t.pdf(k.h, wo, wi) / uniform_sphere_pdf<double>();
-            sum += x;
-            sum_sq += x * x;
+    for (double tilt : {0.0, 2.0, 4.0})
+        for (Case k : k_cases) {
+            k.tilt = tilt;
+            ThreadBcsdf<double, 3> t = make(k);
+            const V wo = direction_from_angles(radians(k.theta_o_deg), -1.1);
+            const int n = 1 << 18;
+            double sum = 0, sum_sq = 0;
+            for (int i = 0; i < n; ++i) {
+                const V wi = sample_uniform_sphere(
+                    Point2<double>{rng.uniform_double(), rng.uniform_double()});
+                const double x = t.pdf(k.h, wo, wi) / uniform_sphere_pdf<double>();
+                sum += x;
+                sum_sq += x * x;
+            }
+            const double mean = sum / n;
+            const double std_error = std::sqrt((sum_sq / n - mean * mean) / (n - 1));
+            EXPECT_NEAR(mean, 1, 4 * std_error)
+                << "h " << k.h << " theta_o " << k.theta_o_deg << " tilt " << tilt;
+            EXPECT_GT(std_error, 0);
+            EXPECT_LT(std_error, 0.05);  // the check has teeth
         }
-        const double mean = sum / n;
-        const double std_error = std::sqrt((sum_sq / n - mean * mean) / (n - 1));
-        EXPECT_NEAR(mean, 1, 4 * std_error)
-            << "h " << k.h << " theta_o " << k.theta_o_deg;
-        EXPECT_GT(std_error, 0);
-        EXPECT_LT(std_error, 0.05);  // the check has teeth
-    }
 }
 
 }  // namespace loom::fiber

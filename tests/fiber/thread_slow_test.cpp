@@ -48,11 +48,11 @@ double mean_transmittance(double theta_o, double eta, double sigma_a) {
 }  // namespace
 
 // 27 cases: three roughnesses of each kind, three offsets, lambdas and wo varying with
-// them; 2,000,000 samples on 60 x 120 bins.
+// them, the tilt 0, 2 or 4 degrees in turn; 2,000,000 samples on 60 x 120 bins.
 TEST(ThreadSlow, SampleMatchesPdfChiSquareManyCases) {
     struct Case {
         L3 alpha, beta, lambda;
-        double h, theta_o;
+        double h, theta_o, tilt;
     };
     std::vector<Case> cases;
     for (double a : {0.15, 0.4, 0.8})
@@ -62,12 +62,15 @@ TEST(ThreadSlow, SampleMatchesPdfChiSquareManyCases) {
                                  {b, 0.8 * b + 0.05, 1.1 * b > 1 ? 1.0 : 1.1 * b},
                                  {0.1 + 0.3 * a, 0.6 - 0.4 * b, 0.3 + 0.2 * h},
                                  h,
-                                 40 * h + 10 * a});
+                                 40 * h + 10 * a,
+                                 2.0 * double(cases.size() % 3)});
     const double level = test::sidak_level(0.01, int(cases.size()));
     std::uint64_t seed = 500;
     for (const Case& k : cases) {
-        ThreadBcsdf<double, 3> t(
-            make_params<double>(k.alpha, k.beta, k.lambda, {0.3, 0.6, 1.2}));
+        ThreadParams<double, 3> p =
+            make_params<double>(k.alpha, k.beta, k.lambda, {0.3, 0.6, 1.2});
+        p.tilt = k.tilt;
+        ThreadBcsdf<double, 3> t(p);
         const V wo = direction_from_angles(radians(k.theta_o), -0.4);
         auto r = test::chi2_test_sphere(
             [&](Rng& rng) -> std::optional<V> {
@@ -76,8 +79,9 @@ TEST(ThreadSlow, SampleMatchesPdfChiSquareManyCases) {
                 return s ? std::optional<V>(s->wi) : std::nullopt;
             },
             [&](const V& wi) { return t.pdf(k.h, wo, wi); }, 2000000, 60, 120, ++seed);
-        EXPECT_GT(r.p_value, level) << "alpha " << k.alpha[0] << " beta " << k.beta[0]
-                                    << " h " << k.h << ": " << r.summary;
+        EXPECT_GT(r.p_value, level)
+            << "alpha " << k.alpha[0] << " beta " << k.beta[0] << " h " << k.h << " tilt "
+            << k.tilt << ": " << r.summary;
     }
 }
 

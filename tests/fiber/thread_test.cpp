@@ -1,8 +1,8 @@
 // The thread BCSDF of Xia et al. (supplement eq. 4-5): parameter checks, the scale
-// factors, the attenuations, the white furnace and the energy guard, and the consistency
-// of sample() with eval() and pdf(). Reference quantities (chords, transmittances, the
-// lobes of eq. 4) are written out here from the paper's definitions, independently of
-// thread.h and lobes.h.
+// factors, the attenuations, the white furnace and the energy guard, sample() against
+// eval() and pdf(), and the cuticle tilt (chiang_test.cpp compares it with Chiang's).
+// Reference quantities (chords, transmittances, the lobes of eq. 4) are written out here
+// from the paper's definitions, independently of thread.h and lobes.h.
 
 #include <array>
 #include <cmath>
@@ -92,10 +92,11 @@ double ref_logistic_scale(double b) {
     return std::sqrt(Pi / 8) * (0.265 * b + 1.194 * b * b + 5.372 * std::pow(b, 22));
 }
 
-/// d'Eon's longitudinal term (v >= 0.006 keeps every factor in double range).
+/// d'Eon's longitudinal term (v >= 0.006 keeps every factor in double range); a tilted
+/// theta_o past +-90 degrees enters with |cos theta_o| (pbrt-v4).
 double ref_m(double v, double theta_i, double theta_o) {
     return std::exp(-std::sin(theta_i) * std::sin(theta_o) / v)
-           * std::cyl_bessel_i(0.0, std::cos(theta_i) * std::cos(theta_o) / v)
+           * std::cyl_bessel_i(0.0, std::cos(theta_i) * std::abs(std::cos(theta_o)) / v)
            / (2 * v * std::sinh(1 / v));
 }
 
@@ -107,7 +108,9 @@ double ref_n(double s, double x) {
     return e / (s * (1 + e) * (1 + e)) / (cdf(Pi) - cdf(-Pi));
 }
 
-/// Eq. 4 written out: sum_p M_tp N_tp A_tp with constant lambdas (guard off).
+/// Eq. 4 written out: sum_p M_tp N_tp A_tp with constant lambdas (guard off), M_tp at
+/// theta_o - 2 tilt (R), theta_o + tilt (TT), theta_o + 4 tilt (TRT) (Chiang et al. 2016,
+/// sec. 4, as pbrt-v4 applies it).
 S ref_eval(const ThreadParams<double, 3>& p, double h, const V& wo, const V& wi) {
     const double theta_o = std::asin(wo.x), theta_i = std::asin(wi.x);
     const double dphi = std::atan2(wi.z, wi.y) - std::atan2(wo.z, wo.y);
@@ -116,7 +119,8 @@ S ref_eval(const ThreadParams<double, 3>& p, double h, const V& wo, const V& wi)
     S sum(0.0);
     for (int lobe = 0; lobe < 3; ++lobe) {
         const double phi = 2 * lobe * c.gamma_t - 2 * c.gamma_o + lobe * Pi;
-        const double mn = ref_m(ref_variance(p.beta_m[lobe]), theta_i, theta_o)
+        const double tilted = theta_o + radians(p.tilt) * std::array{-2, 1, 4}[lobe];
+        const double mn = ref_m(ref_variance(p.beta_m[lobe]), theta_i, tilted)
                           * ref_n(ref_logistic_scale(p.beta_n[lobe]), dphi - phi);
         const S a = lobe == 0 ? S(1.0) : tr;
         sum += a * (p.scale.lambda[lobe] * mn);
@@ -135,20 +139,7 @@ FurnaceOptions furnace(double theta_o_deg, std::uint64_t samples, FurnaceEstimat
 }
 
 Bcsdf thread_float(const ThreadParams<double, 3>& p) {
-    ThreadParams<Float, 3> f;
-    f.eta = Float(p.eta);
-    for (int i = 0; i < 3; ++i) {
-        f.sigma_a[i] = Float(p.sigma_a[i]);
-        f.beta_m[i] = Float(p.beta_m[i]);
-        f.beta_n[i] = Float(p.beta_n[i]);
-        f.scale.lambda[i] = Float(p.scale.lambda[i]);
-    }
-    const ScaleFactors<double>& s = p.scale;
-    f.scale.form = s.form;
-    f.scale.r0a = Float(s.r0a), f.scale.r0b = Float(s.r0b), f.scale.r0c = Float(s.r0c);
-    f.scale.r1a = Float(s.r1a);
-    f.scale.r2a = Float(s.r2a), f.scale.r2b = Float(s.r2b), f.scale.r2c = Float(s.r2c);
-    return ThreadBcsdf<Float, 3>(f);
+    return ThreadBcsdf<Float, 3>(cast_params<Float>(p));
 }
 
 const FurnaceEstimator k_estimators[] = {FurnaceEstimator::Sampled,
@@ -182,6 +173,8 @@ TEST(Thread, RejectsOutOfRangeParameters) {
         {"lambda_0", [](P& p) { p.scale.lambda[0] = std::nan(""); }},
         {"lambda_1", [](P& p) { p.scale.lambda[1] = -0.1; }},
         {"lambda_2", [](P& p) { p.scale.lambda[2] = INFINITY; }},
+        {"tilt", [](P& p) { p.tilt = 45.5; }},
+        {"tilt", [](P& p) { p.tilt = std::nan(""); }},
     };
     const std::pair<const char*, void (*)(P&)> eq5_cases[] = {
         {"r0a", [](P& p) { p.scale.r0a = std::nan(""); }},
@@ -221,6 +214,7 @@ TEST(Thread, RejectsOutOfRangeParameters) {
     // The ends of the ranges are accepted, and so is a negative r2a that keeps
     // r2a cos + r2b > 0 on [0, 1].
     P edge = params({0.01, 1.0, 0.01}, {1.0, 0.01, 1.0}, {0.0, 0.0, 1e3}, S(0.0), 4.0);
+    edge.tilt = -45;
     EXPECT_NO_THROW(Thread{edge});
     P negative_r2a = good_eq5;
     negative_r2a.scale.r2a = -4;
@@ -339,15 +333,16 @@ TEST(Thread, EnergyGuardScalesEveryLobeByTheWorstEdgeAlbedo) {
 // trimmed logistic and deflections written out here (std::cyl_bessel_i for I0).
 TEST(Thread, EvalIsTheSumOfScaledSingleFiberLobes) {
     // The first set has only direct-domain d'Eon terms; the second puts alpha_0, alpha_1
-    // in the log domain (v < 0.1) with I0 past its series range.
+    // in the log domain (v < 0.1) with I0 past its series range; each at tilt 0, 2, -4.
     const ThreadParams<double, 3> sets[] = {
         params({0.35, 0.5, 0.8}, {0.2, 0.45, 0.7}, {0.3, 0.45, 0.2}, S(0.1, 0.4, 1.2),
                1.6),
         params({0.15, 0.25, 0.6}, {0.6, 0.15, 0.3}, {0.1, 0.3, 0.5}, S(0.5), 1.33),
     };
     Rng rng(33, 0);
-    for (int i = 0; i < 4000; ++i) {
-        const ThreadParams<double, 3>& p = sets[i % 2];
+    for (int i = 0; i < 6000; ++i) {
+        ThreadParams<double, 3> p = sets[i % 2];
+        p.tilt = std::array{0.0, 2.0, -4.0}[i % 3];
         Thread t(p);
         const V wo = sample_uniform_sphere(
             Point2<double>{0.02 + 0.96 * rng.uniform_double(), rng.uniform_double()});
@@ -357,7 +352,8 @@ TEST(Thread, EvalIsTheSumOfScaledSingleFiberLobes) {
         const S f = t.eval(h, wo, wi);
         for (int k = 0; k < 3; ++k)
             ASSERT_NEAR(f[k], expected[k], 1e-4 * expected[k] + 1e-12)
-                << "wo " << wo.x << " " << wo.y << " " << wo.z << " h " << h;
+                << "wo " << wo.x << " " << wo.y << " " << wo.z << " h " << h << " tilt "
+                << p.tilt;
     }
 }
 
@@ -542,6 +538,7 @@ TEST(Thread, SampleWeightsEqualTheAttenuationSum) {
             p.scale = moderate_eq5();
             p.scale.r2b = 0.05 + u();  // guard on at some angles
         }
+        p.tilt = config % 3 == 0 ? 0.0 : 20 * u() - 10;
         Thread t(p);
         for (int i = 0; i < 500; ++i) {
             const V wo = random_direction(rng);
@@ -639,6 +636,65 @@ TEST(Thread, OneChannelMatchesEachChannelOfRgb) {
         const double h = 2 * rng.uniform_double() - 1;
         EXPECT_NEAR(t1.eval(h, wo, wi)[0], t3.eval(h, wo, wi)[1], 1e-12);
     }
+}
+
+// (g) Tilt 0 is eq. 4 bit for bit: eval and pdf equal the untilted lobes of lobes.h, and
+// sample() draws theta_i about theta_o itself.
+TEST(Thread, TiltZeroIsTheUntiltedModelExactly) {
+    const auto p =
+        params({0.2, 0.45, 0.7}, {0.3, 0.5, 0.25}, {0.3, 0.5, 0.2}, S(0.2, 0.5, 1.0));
+    Thread t(p);
+    Rng rng(39, 0);
+    for (int i = 0; i < 1000; ++i) {
+        const V wo = random_direction(rng), wi = random_direction(rng);
+        const double h = 2 * rng.uniform_double() - 1;
+        const OutgoingDirection<double> o(wo);
+        const Chord<double> c = single_chord(h, o.sin_theta, o.cos_theta, p.eta);
+        const double sin_i = wi.x, cos_i = safe_sqrt(1 - sqr(sin_i));
+        const auto a = t.attenuation(h, wo);
+        const auto pick = lobe_selection(a);
+        L3 mn;
+        for (int q = 0; q < 3; ++q)
+            mn[q] = LongitudinalLobe<double>(longitudinal_variance(p.beta_m[q]))
+                        .eval(cos_i, o.cos_theta, sin_i, o.sin_theta)
+                    * azimuthal_scattering(
+                        o.relative_azimuth(wi), q,
+                        TrimmedLogistic<double>(azimuthal_scale(p.beta_n[q])), c.gamma_o,
+                        c.gamma_t);
+        EXPECT_EQ(t.eval(h, wo, wi), a[0] * mn[0] + a[1] * mn[1] + a[2] * mn[2]);
+        EXPECT_EQ(t.pdf(h, wo, wi), pick[0] * mn[0] + pick[1] * mn[1] + pick[2] * mn[2]);
+        const Point2<double> u{rng.uniform_double(), rng.uniform_double()};
+        const auto s = t.sample(h, wo, rng.uniform_double(), u);
+        ASSERT_TRUE(s);
+        EXPECT_EQ(s->wi.x,
+                  LongitudinalLobe<double>(longitudinal_variance(p.beta_m[s->lobe]))
+                      .sample_sin_theta_i(u.x, u.y, o.sin_theta, o.cos_theta));
+    }
+}
+
+// (g) Located numerically, each narrow lobe's longitudinal peak moves in theta_i by
+// +2 tilt (R), -tilt (TT), -4 tilt (TRT): the mirror of theta_o - 2 tilt, theta_o + tilt,
+// theta_o + 4 tilt.
+TEST(Thread, TiltMovesEachLobesLongitudinalPeak) {
+    const V wo = direction_from_angles(radians(20.0), 0.0);
+    auto peak_deg = [&](int lobe, double tilt) {
+        L3 lambda{double(lobe == 0), double(lobe == 1), double(lobe == 2)};
+        ThreadParams<double, 3> p = params({0.05, 0.05, 0.05}, {0.3, 0.3, 0.3}, lambda);
+        p.tilt = tilt;
+        Thread t(p);
+        double best = -1, best_deg = 0;
+        for (double deg = -37; deg < -3; deg += 0.002) {
+            const double f =
+                t.eval(0, wo, direction_from_angles(radians(deg), lobe * Pi))[0];
+            if (f > best) best = f, best_deg = deg;
+        }
+        return best_deg;
+    };
+    for (double tilt : {2.0, 4.0, -3.0})
+        for (int lobe = 0; lobe < 3; ++lobe)
+            EXPECT_NEAR(peak_deg(lobe, tilt) - peak_deg(lobe, 0),
+                        (std::array{2, -1, -4}[lobe] * tilt), 0.03)
+                << "lobe " << lobe << " tilt " << tilt;
 }
 
 }  // namespace loom::fiber

@@ -183,6 +183,8 @@ TEST(Models, ThreadParametersGoWhereTheirNamesSay) {
                 EXPECT_EQ(value, fitted->second) << p.name;
             else if (p.name.starts_with("alpha_"))
                 EXPECT_EQ(value, 0.27) << p.name;  // not fitted by azimuthal targets
+            else if (p.name == "tilt")
+                EXPECT_EQ(value, 0.0);  // nor is the tilt
             else
                 EXPECT_TRUE(p.name.starts_with("sigma_a_")) << p.name;
         });

@@ -118,7 +118,7 @@ TEST(Invert, StopKeepsTheBestParameters) {
     EXPECT_FALSE(r.complete);
     EXPECT_EQ(r.iterations, 20);
     EXPECT_LE(r.loss, r.losses.front());
-    EXPECT_EQ(parameter_names().size(), 12u);
+    EXPECT_EQ(parameter_names().size(), 13u);
 }
 
 // The first evaluation of an inversion is at its initial parameters: every named
@@ -162,7 +162,7 @@ TEST(Invert, FitsEq5ScaleFactors) {
     options.scale = fiber::ScaleForm::Eq5;
     const InvertResult r = invert(c, options);
     EXPECT_EQ(r.params.scale.form, fiber::ScaleForm::Eq5);
-    EXPECT_EQ(parameter_names(fiber::ScaleForm::Eq5).size(), 16u);
+    EXPECT_EQ(parameter_names(fiber::ScaleForm::Eq5).size(), 17u);
     EXPECT_LT(r.loss, 1e-2 * r.losses.front());
     const fiber::ThreadParams<double, 3> t = truth();
     EXPECT_NEAR(r.params.scale(1.0)[0], t.scale.lambda[0], 0.1 * t.scale.lambda[0]);

@@ -5,6 +5,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -53,7 +54,8 @@ struct ScaleFactors {
     }
 };
 
-/// Parameters of a thread BCSDF (ThreadBcsdf). Lengths in units of the thread radius.
+/// Parameters of a thread BCSDF (ThreadBcsdf). Lengths in units of the thread radius,
+/// angles in degrees.
 template <typename T, int N>
 struct ThreadParams {
     using Scalar = T;
@@ -61,13 +63,16 @@ struct ThreadParams {
     Spectrum<T, N> sigma_a{T(0)};  ///< effective absorption, per unit thread radius
     std::array<T, 3> beta_m{T(0.3), T(0.3), T(0.3)};  ///< alpha_p: longitudinal roughness
     std::array<T, 3> beta_n{T(0.3), T(0.3), T(0.3)};  ///< beta_p: azimuthal roughness
+    /// Cuticle-scale tilt (Chiang's alpha) in degrees: 0 is the supplement's eq. 4.
+    T tilt = T(0);
     ScaleFactors<T> scale;
 };
 
 /// \brief Visits the thread's parameters as \p f(ParamInfo, value) (parameters.h): eta
-/// (fixed), sigma_a per channel, alpha_0..2, beta_0..2, then the scale factors of the
-/// form \p t holds: lambda_0..2 (1 and 2 attenuated) or eq. 5's r0a r0b r0c r1a r2a r2b
-/// r2c. The bounds are the box the inversion searches, inside what ThreadBcsdf accepts.
+/// (fixed), sigma_a per channel, alpha_0..2, beta_0..2, tilt, then the scale factors of
+/// the form \p t holds: lambda_0..2 (1 and 2 attenuated) or eq. 5's r0a r0b r0c r1a r2a
+/// r2b r2c. The bounds are the box the inversion searches, inside what ThreadBcsdf
+/// accepts.
 template <typename T, int N, typename F>
 constexpr void for_each_param(ThreadParams<T, N>& t, F&& f) {
     constexpr std::string_view alpha[3] = {"alpha_0", "alpha_1", "alpha_2"};
@@ -77,6 +82,7 @@ constexpr void for_each_param(ThreadParams<T, N>& t, F&& f) {
     for (int i = 0; i < N; ++i) f(ParamInfo{sigma_a_name<N>(i), 0, 30}, t.sigma_a[i]);
     for (std::size_t p = 0; p < 3; ++p) f(ParamInfo{alpha[p], 0.01, 1}, t.beta_m[p]);
     for (std::size_t p = 0; p < 3; ++p) f(ParamInfo{beta[p], 0.01, 1}, t.beta_n[p]);
+    f(ParamInfo{"tilt", -10, 10}, t.tilt);
     ScaleFactors<T>& s = t.scale;
     if (s.form == ScaleForm::Constant) {
         for (std::size_t p = 0; p < 3; ++p)
@@ -106,6 +112,7 @@ ThreadParams<U, N> cast_params(const ThreadParams<T, N>& t) {
         u.beta_n[p] = U(t.beta_n[p]);
         u.scale.lambda[p] = U(t.scale.lambda[p]);
     }
+    u.tilt = U(t.tilt);
     u.scale.form = t.scale.form;
     u.scale.r0a = U(t.scale.r0a), u.scale.r0b = U(t.scale.r0b),
     u.scale.r0c = U(t.scale.r0c);
@@ -122,22 +129,27 @@ ThreadParams<U, N> cast_params(const ThreadParams<T, N>& t) {
 ///   S_t = sum_{p=0..2} M_tp(alpha_p; theta_i, theta_o) N_tp(beta_p; dphi) A_tp,
 ///   A_t0 = lambda_0(theta),  A_t1 = lambda_1(theta) T_r,  A_t2 = lambda_2(theta) T_r,
 ///
-/// M_tp is d'Eon's longitudinal term with variance v(alpha_p) (Chiang's eq. 7 map, no
-/// scale tilt); N_tp a trimmed logistic of scale s(beta_p) (Chiang's eq. 8 map) around
-/// the single-fiber deflection Phi(p, gamma_o, gamma_t), gamma_t from the Bravais index
-/// of \c eta; T_r = exp(-sigma_a l) with l = 2 cos gamma_t / cos theta_t the chord of the
-/// thread's circle, in thread radii. lambda_p comes from ScaleFactors at cos theta_o: on
-/// the specular cone (|theta_o| = |theta_i|, where M concentrates) that is the
-/// supplement's lambda_p(theta_i), and it keeps the lobe choice a function of wo alone.
+/// M_tp is d'Eon's longitudinal term with variance v(alpha_p) (Chiang's eq. 7 map) on the
+/// outgoing angle rotated by the cuticle-scale tilt exactly as ChiangBcsdf does it
+/// (Chiang et al. 2016, sec. 4; pbrt-v4's form, lobes.h tilted_outgoing: theta_o - 2 tilt
+/// for R, + tilt for TT, + 4 tilt for TRT); tilt 0 is eq. 4 itself, bit for bit. N_tp is
+/// a trimmed logistic of scale s(beta_p) (Chiang's eq. 8 map) around the single-fiber
+/// deflection Phi(p, gamma_o, gamma_t), gamma_t from the Bravais index of \c eta; T_r =
+/// exp(-sigma_a l) with l = 2 cos gamma_t / cos theta_t the chord of the thread's circle,
+/// in thread radii. lambda_p comes from ScaleFactors at cos theta_o: on the specular cone
+/// (|theta_o| = |theta_i|, where M concentrates) that is the supplement's
+/// lambda_p(theta_i), and it keeps the lobe choice a function of wo alone.
 ///
 /// Energy guard: if lambda_0 + (lambda_1 + lambda_2) max_h T_r exceeds 1 (eq. 5 pushed
 /// past the angles it was fitted on), every A_tp is scaled down so the directional albedo
-/// is at most 1. Fits never reach the guard: they use azimuthal_curve (fit/).
+/// is at most 1. It depends on the attenuations alone: the tilt rotates each M_tp, which
+/// stays a density in theta_i, so the guard holds at any tilt. Fits never reach the
+/// guard: they use azimuthal_curve (fit/).
 ///
 /// Evaluated non-integrated (h from the hit) like ChiangBcsdf, with the same frame
 /// (fiber_frame.h) and the same meaning of eval() (projected BCSDF, cosines included).
 /// Sampling picks lobe p with probability A_tp / sum A_tq (channel averages), then
-/// theta_i from M_tp and dphi from N_tp.
+/// theta_i from M_tp (about the tilted angle) and dphi from N_tp.
 template <typename T, int N = 3>
 class ThreadBcsdf {
 public:
@@ -153,6 +165,7 @@ public:
                 LongitudinalLobe<T>(longitudinal_variance(params.beta_m[p]));
             m_azimuthal[p] = TrimmedLogistic<T>(azimuthal_scale(params.beta_n[p]));
         }
+        std::tie(m_sin_2k_tilt, m_cos_2k_tilt) = scale_tilt_terms(radians(params.tilt));
     }
 
     const ThreadParams<T, N>& params() const { return m_params; }
@@ -174,8 +187,10 @@ public:
         int p = sample_discrete(std::span<const T>(lobe_pdf), uc, nullptr, &uc);
         if (p < 0) return std::nullopt;
 
-        T sin_theta_i = m_longitudinal[p].sample_sin_theta_i(u.x, u.y, o.dir.sin_theta,
-                                                             o.dir.cos_theta);
+        auto [sin_theta_op, cos_theta_op] = tilted_outgoing(
+            p, o.dir.sin_theta, o.dir.cos_theta, m_sin_2k_tilt, m_cos_2k_tilt);
+        T sin_theta_i =
+            m_longitudinal[p].sample_sin_theta_i(u.x, u.y, sin_theta_op, cos_theta_op);
         T cos_theta_i = safe_sqrt(T(1) - sqr(sin_theta_i));
         T dphi = lobe_deflection(p, o.chord.gamma_o, o.chord.gamma_t)
                  + m_azimuthal[p].sample(uc);
@@ -218,6 +233,7 @@ private:
             check_range(fmt::format("alpha_{}", p), params.beta_m[p], 0.01, 1.0);
             check_range(fmt::format("beta_{}", p), params.beta_n[p], 0.01, 1.0);
         }
+        check_range("tilt", params.tilt, -45.0, 45.0);
         const ScaleFactors<T>& s = params.scale;
         if (s.form == ScaleForm::Constant) {
             for (int p = 0; p < lobes; ++p)
@@ -282,11 +298,14 @@ private:
     LobeTerms lobe_terms(const Outgoing& o, const T& sin_theta_i, const T& cos_theta_i,
                          const T& dphi) const {
         LobeTerms mn;
-        for (int p = 0; p < lobes; ++p)
-            mn[p] = m_longitudinal[p].eval(cos_theta_i, o.dir.cos_theta, sin_theta_i,
-                                           o.dir.sin_theta)
+        for (int p = 0; p < lobes; ++p) {
+            auto [sin_theta_op, cos_theta_op] = tilted_outgoing(
+                p, o.dir.sin_theta, o.dir.cos_theta, m_sin_2k_tilt, m_cos_2k_tilt);
+            mn[p] = m_longitudinal[p].eval(cos_theta_i, cos_theta_op, sin_theta_i,
+                                           sin_theta_op)
                     * azimuthal_scattering(dphi, p, m_azimuthal[p], o.chord.gamma_o,
                                            o.chord.gamma_t);
+        }
         return mn;
     }
 
@@ -294,6 +313,7 @@ private:
     std::array<LongitudinalLobe<T>, lobes> m_longitudinal;
     std::array<TrimmedLogistic<T>, lobes> m_azimuthal{
         TrimmedLogistic<T>(T(1)), TrimmedLogistic<T>(T(1)), TrimmedLogistic<T>(T(1))};
+    std::array<T, 3> m_sin_2k_tilt, m_cos_2k_tilt;  ///< of tilt, 2 tilt, 4 tilt
 };
 
 template <typename T, int N>
