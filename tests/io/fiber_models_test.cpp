@@ -58,6 +58,7 @@ fiber::ThreadParams<double, 3> eq5_thread() {
     t.sigma_a = Spectrum<double, 3>(0.3, 0.2, 0.1);
     t.beta_m = {0.21, 0.32, 0.43};
     t.beta_n = {0.15, 0.5, 0.12};
+    t.tilt = 2.5;
     t.scale.form = fiber::ScaleForm::Eq5;
     t.scale.r0a = -0.1, t.scale.r0b = 0.05, t.scale.r0c = 0.2, t.scale.r1a = 0.55;
     t.scale.r2a = 0.7, t.scale.r2b = 4.5, t.scale.r2c = 0.01;
@@ -120,6 +121,17 @@ TEST(FiberModels, ThreadXmlAndJsonReadBackToTheirParameters) {
         model_of<fiber::ThreadBcsdf<Float, 3>>(ThreadIo::build(*bsdf)).params();
     EXPECT_EQ(fiber::pack(built), fiber::pack(fiber::cast_params<Float>(t)));
     EXPECT_EQ(built.eta, Float(t.eta));
+    EXPECT_EQ(built.tilt, 2.5f);
+
+    // scale_tilt replaces the file's tilt, as Mitsuba's hair takes it (degrees).
+    std::string xml = ThreadIo::bsdf_xml("tilted", "cotton.json");
+    xml.insert(xml.find("    </bsdf>"),
+               "        <float name=\"scale_tilt\" value=\"-4\"/>\n");
+    const auto tilted = parsed_bsdf(xml, dir.path(), "tilted");
+    using Model = fiber::ThreadBcsdf<Float, 3>;
+    EXPECT_EQ(model_of<Model>(ThreadIo::build(*tilted)).params().tilt, -4.0f);
+    xml.replace(xml.find("-4"), 2, "46");
+    EXPECT_THROW(ThreadIo::build(*parsed_bsdf(xml, dir.path(), "tilted")), Error);
 }
 
 TEST(FiberModels, ChiangJsonHoldsTheShortestDecimals) {

@@ -99,6 +99,7 @@ render::Material FiberModelIo<fiber::ThreadBcsdf<Float, 3>>::build(
         const RGB sigma_a = bsdf.get_rgb("sigma_a");
         for (int i = 0; i < 3; ++i) p.sigma_a[i] = double(sigma_a[i]);
     }
+    if (has(bsdf, "scale_tilt")) p.tilt = double(bsdf.get_float("scale_tilt"));
     // alpha_scale multiplies the three longitudinal roughnesses (supplement Fig. 12's
     // sweep); the model then checks that they stay in [0.01, 1].
     const double alpha_scale = bsdf.get_float("alpha_scale", 1.0);

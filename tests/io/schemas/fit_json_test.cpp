@@ -34,6 +34,7 @@ fiber::ThreadParams<double, 3> constant_thread() {
     t.sigma_a = Spectrum<double, 3>(0.1, 1.0 / 3, std::nextafter(0.7, 1.0));
     t.beta_m = {0.2, 0.3, 0.45};
     t.beta_n = {0.15, 1.0 / 7, 0.55};
+    t.tilt = -2.0 / 3;
     t.scale.form = fiber::ScaleForm::Constant;
     t.scale.lambda = {0.1 / 3, 0.6, std::nextafter(0.2, 0.0)};
     return t;
@@ -56,6 +57,7 @@ fiber::ThreadParams<double, 3> eq5_thread() {
 void expect_same(const fiber::ThreadParams<double, 3>& a,
                  const fiber::ThreadParams<double, 3>& b) {
     EXPECT_EQ(bits(a.eta), bits(b.eta));
+    EXPECT_EQ(bits(a.tilt), bits(b.tilt));
     for (int i = 0; i < 3; ++i) {
         SCOPED_TRACE(i);
         EXPECT_EQ(bits(a.sigma_a[i]), bits(b.sigma_a[i]));
@@ -89,6 +91,7 @@ TEST(ThreadFile, BothScaleFormsRoundTripExactly) {
         EXPECT_EQ(doc["schema"], "loom.thread/1");
         EXPECT_EQ(doc["model"], "thread");
         EXPECT_EQ(doc["scale"]["form"], eq5 ? "eq5" : "constant");
+        EXPECT_EQ(doc["tilt_deg"], -2.0 / 3);
         EXPECT_EQ(doc["source"], source);
         // Compact and indented text (loom fit writes dump(2)) read the same.
         for (int indent : {-1, 2}) {
@@ -98,6 +101,16 @@ TEST(ThreadFile, BothScaleFormsRoundTripExactly) {
             expect_same(read_thread_file(path), t);
         }
     }
+}
+
+// Files written before the tilt have no tilt_deg: they read as the untilted eq. 4.
+TEST(ThreadFile, AFileWithoutTiltReadsAsTiltZero) {
+    TempDir dir("fit_json_no_tilt");
+    ordered_json doc = thread_to_json(constant_thread(), {});
+    doc.erase("tilt_deg");
+    fiber::ThreadParams<double, 3> expected = constant_thread();
+    expected.tilt = 0;
+    expect_same(read_thread_file(dir.write("old.json", doc.dump())), expected);
 }
 
 TEST(ThreadFile, MalformedFilesThrowErrorsThatNameTheFile) {
@@ -193,6 +206,11 @@ TEST(ThreadFile, MalformedFilesThrowErrorsThatNameTheFile) {
     expect_error(c([](auto& d) { d["beta"] = {0.3, 0.3, 0.0}; }), "beta_2 = 0");
     expect_error(c([](auto& d) { d["alpha"] = {0.005, 0.3, 0.3}; }), "alpha_0 = 0.005");
     expect_error(c([](auto& d) { d["sigma_a"] = {0.1, -0.1, 0.1}; }), "sigma_a = -0.1");
+    expect_error(c([](auto& d) { d["tilt_deg"] = 50; }),
+                 "tilt = 50 is outside [-45, 45]");
+    expect_error(c([](auto& d) { d["tilt_deg"] = -45.5; }), "tilt = -45.5");
+    expect_error(c([](auto& d) { d["tilt_deg"] = "2"; }), "'tilt_deg'");
+    expect_error(c([](auto& d) { d["tilt_deg"] = nullptr; }), "'tilt_deg'");
     expect_error(c([](auto& d) { d["eta"] = 0.9; }), "eta = 0.9");
     expect_error(c([](auto& d) { d["eta"] = 5; }), "eta = 5");
     expect_error(c([](auto& d) {

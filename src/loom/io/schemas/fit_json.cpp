@@ -101,6 +101,7 @@ ordered_json thread_to_json(const fiber::ThreadParams<double, 3>& t,
             {"sigma_a", {t.sigma_a[0], t.sigma_a[1], t.sigma_a[2]}},
             {"alpha", t.beta_m},
             {"beta", t.beta_n},
+            {"tilt_deg", t.tilt},
             {"scale", scale},
             {"source", source}};
 }
@@ -115,6 +116,7 @@ fiber::ThreadParams<double, 3> read_thread_file(const std::filesystem::path& pat
     t.sigma_a = Spectrum<double, 3>(sigma[0], sigma[1], sigma[2]);
     t.beta_m = triple(doc, "alpha", where);
     t.beta_n = triple(doc, "beta", where);
+    t.tilt = optional_field<double>(doc, "tilt_deg", 0.0, where);
     const nlohmann::json scale = field<nlohmann::json>(doc, "scale", where);
     const std::string form = field<std::string>(scale, "form", where);
     if (form == "constant") {

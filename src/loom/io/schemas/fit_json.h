@@ -31,9 +31,9 @@ nlohmann::ordered_json fit_to_json(const std::vector<fit::FitResult>& results,
 nlohmann::ordered_json thread_to_json(const fiber::ThreadParams<double, 3>& thread,
                                       const nlohmann::ordered_json& source);
 
-/// \brief Reads a `loom.thread/1` file, validating it as ThreadBcsdf does. Throws Error
-/// naming the file for malformed JSON, a different schema, missing fields or values
-/// out of range.
+/// \brief Reads a `loom.thread/1` file, validating it as ThreadBcsdf does; an absent
+/// `tilt_deg` is 0 (files written before the tilt). Throws Error naming the file for
+/// malformed JSON, a different schema, missing fields or values out of range.
 fiber::ThreadParams<double, 3> read_thread_file(const std::filesystem::path& path);
 
 }  // namespace loom::io
