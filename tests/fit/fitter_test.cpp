@@ -216,12 +216,13 @@ TEST(Fitter, ModelFittedToTheNonAbsorbingSimulationConservesEnergy) {
 namespace loom::fit {
 namespace {
 
-// sim3d targets: the longitudinal roughnesses alpha_p are fitted with the rest.
-TEST(Fitter, RecoversLongitudinalRoughnessFromASim3dCurve) {
+// sim3d targets: the longitudinal roughnesses alpha_p and the tilt are fitted with the
+// rest.
+TEST(Fitter, RecoversLongitudinalRoughnessAndTiltFromASim3dCurve) {
     const int theta_bins = 30;
-    // lambda_0..2, beta_0..2, sigma_a, alpha_0..2
-    const std::vector<double> truth = {0.15, 0.5, 0.3,  0.3,  0.2,
-                                       0.25, 0.6, 0.15, 0.35, 0.6};
+    // lambda_0..2, beta_0..2, sigma_a, alpha_0..2, tilt
+    const std::vector<double> truth = {0.15, 0.5,  0.3,  0.3, 0.2, 0.25,
+                                       0.6,  0.15, 0.35, 0.6, 3.0};
     std::vector<AzimuthalGeometry> g{AzimuthalGeometry(30, 1.55, 36, 100)};
     std::vector<TargetSummary> s(1);
     AzimuthalModel m(ModelKind::Thread, false, g, s, theta_bins);
@@ -236,8 +237,11 @@ TEST(Fitter, RecoversLongitudinalRoughnessFromASim3dCurve) {
     EXPECT_LT(r[0].angles[0].relative_l2, 1e-2);
     for (size_t i = 7; i < 10; ++i)
         EXPECT_NEAR(r[0].values[i], truth[i], 0.1 * truth[i]) << r[0].parameters[i].name;
+    ASSERT_EQ(r[0].parameters[10].name, "tilt");
+    EXPECT_NEAR(r[0].values[10], truth[10], 0.3);
     ASSERT_TRUE(r[0].thread);
     EXPECT_DOUBLE_EQ(r[0].thread->beta_m[1], r[0].values[8]);
+    EXPECT_DOUBLE_EQ(r[0].thread->tilt, r[0].values[10]);
     EXPECT_EQ(r[0].angles[0].theta_bins, theta_bins);
 
     // Zhu baselines take azimuthal targets only.

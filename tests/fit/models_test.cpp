@@ -131,9 +131,10 @@ AzimuthalModel make_3d_model(bool joint, std::vector<double> thetas, int theta_b
 TEST(Models, Sim3dCurvesFactorIntoLongitudinalAndAzimuthalParts) {
     AzimuthalModel m3 = make_3d_model(false, {30}, 45);
     AzimuthalModel m2 = make_model(ModelKind::Thread, false, {30});
-    ASSERT_EQ(m3.parameters().size(), m2.parameters().size() + 3);
-    EXPECT_EQ(m3.parameters().back().name, "alpha_2");
-    std::vector<double> x = {0.1, 0.5, 0.2, 0.4, 0.3, 0.6, 0.8, 0.2, 0.3, 0.5};
+    ASSERT_EQ(m3.parameters().size(), m2.parameters().size() + 4);
+    EXPECT_EQ(m3.parameters()[m3.parameters().size() - 2].name, "alpha_2");
+    EXPECT_EQ(m3.parameters().back().name, "tilt");
+    std::vector<double> x = {0.1, 0.5, 0.2, 0.4, 0.3, 0.6, 0.8, 0.2, 0.3, 0.5, 0.0};
     std::vector<double> c3 = m3.curve(std::span<const double>(x), 0);
     ASSERT_EQ(c3.size(), 45u * 36u);
     // Summed over theta_o the sim3d curve is the azimuthal one (of the same bins).
@@ -142,7 +143,7 @@ TEST(Models, Sim3dCurvesFactorIntoLongitudinalAndAzimuthalParts) {
         std::vector<TargetSummary> s{{0.6, 0.3, 0.2}};
         return AzimuthalModel(ModelKind::Thread, false, g, s);
     }();
-    std::vector<double> x2(x.begin(), x.end() - 3);
+    std::vector<double> x2(x.begin(), x.end() - 4);
     std::vector<double> c2 = m2b.curve(std::span<const double>(x2), 0);
     for (int k = 0; k < 36; ++k) {
         double sum = 0;
@@ -150,14 +151,24 @@ TEST(Models, Sim3dCurvesFactorIntoLongitudinalAndAzimuthalParts) {
         EXPECT_NEAR(sum, c2[k], 2e-4 * c2[k]) << k;
     }
     // The longitudinal peak sits on the specular cone theta_o = -theta_i = -30 deg.
-    double best = 0;
-    int best_t = -1;
-    for (int t = 0; t < 45; ++t) {
-        double row = 0;
-        for (int k = 0; k < 36; ++k) row += c3[t * 36 + k];
-        if (row > best) best = row, best_t = t;
-    }
-    EXPECT_NEAR(-90 + (best_t + 0.5) * 4, -30, 4.0);
+    auto peak_deg = [](const std::vector<double>& c) {
+        double best = 0;
+        int best_t = -1;
+        for (int t = 0; t < 45; ++t) {
+            double row = 0;
+            for (int k = 0; k < 36; ++k) row += c[t * 36 + k];
+            if (row > best) best = row, best_t = t;
+        }
+        return -90 + (best_t + 0.5) * 4;
+    };
+    EXPECT_NEAR(peak_deg(c3), -30, 4.0);
+    // With R carrying most of the energy, a tilt of 6 degrees moves the peak as
+    // ThreadBcsdf moves R: theta_o - 2 tilt mirrors theta_i, theta_o = -30 + 12 deg.
+    std::vector<double> r = x;
+    r[0] = 0.6, r[1] = 0.05, r[2] = 0.05;
+    EXPECT_NEAR(peak_deg(m3.curve(std::span<const double>(r), 0)), -30, 4.0);
+    r.back() = 6;
+    EXPECT_NEAR(peak_deg(m3.curve(std::span<const double>(r), 0)), -18, 2.0);
 }
 
 // thread_params() puts each fitted value where its name says (fiber/thread.h's names,

@@ -100,9 +100,11 @@ AzimuthalModel::AzimuthalModel(ModelKind kind, bool joint,
             m_parameters.push_back(beta("beta_1", 0.6));
             m_parameters.push_back(beta("beta_2", 0.1));
             m_parameters.push_back(sigma_spec);
-            if (theta_bins > 0)
+            if (theta_bins > 0) {
                 for (const char* name : {"alpha_0", "alpha_1", "alpha_2"})
                     m_parameters.push_back(beta(name, 0.3));
+                m_parameters.push_back({"tilt", 0, -10, 10, 0.05});
+            }
             break;
         }
         case ModelKind::ZhuLike:
@@ -128,6 +130,7 @@ fiber::ThreadParams<double, 3> AzimuthalModel::thread_params(std::span<const dou
     t.sigma_a = Spectrum<double, 3>(fitted.sigma_a[0]);
     t.beta_m = m_theta_bins > 0 ? fitted.beta_m : std::array{beta_m, beta_m, beta_m};
     t.beta_n = fitted.beta_n;
+    t.tilt = fitted.tilt;
     t.scale = fitted.scale;
     return t;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <loom/fiber/fiber_frame.h>
@@ -53,9 +54,8 @@ class AzimuthalModel {
 public:
     /// \param summaries  one per geometry: initial guesses come from the targets.
     /// \param theta_bins > 0 for sim3d targets: the curves are then [theta_o][phi] and
-    /// the
-    ///                   thread's longitudinal roughnesses alpha_0..2 are fitted too
-    ///                   (Thread model only).
+    ///                   the thread's longitudinal roughnesses alpha_0..2 and its tilt
+    ///                   are fitted too (Thread model only).
     AzimuthalModel(ModelKind kind, bool joint, std::vector<AzimuthalGeometry> geometries,
                    std::span<const TargetSummary> summaries, int theta_bins = 0);
 
@@ -69,7 +69,8 @@ public:
     /// bin order, as energy per radian per incident ray (the unit of a sim2d histogram).
     /// With theta bins, the sim3d layout and unit: [theta_o bin][phi bin], energy per
     /// radian of phi and of theta_o, lobe p's azimuthal curve times its longitudinal
-    /// distribution M_p(theta_i, theta_o) cos theta_o averaged over each theta_o bin.
+    /// distribution M_p(theta_i, theta_o') cos theta_o averaged over each theta_o bin,
+    /// theta_o' the outgoing angle tilted for lobe p as ThreadBcsdf tilts it.
     ///
     /// On T = Dual<K> the curve carries exact derivatives with respect to whatever \p x
     /// carries: the bin integrals are computed in double together with their partial
@@ -79,8 +80,8 @@ public:
     std::vector<T> curve(std::span<const T> x, int angle) const;
 
     /// The thread BCSDF for fitted values \p x (Thread model only): sigma_a in every
-    /// channel, the lambdas as fitted, longitudinal roughnesses at \p beta_m (azimuthal
-    /// targets do not constrain them).
+    /// channel, the lambdas as fitted, longitudinal roughnesses at \p beta_m and tilt 0
+    /// unless fitted (azimuthal targets do not constrain them).
     fiber::ThreadParams<double, 3> thread_params(std::span<const double> x,
                                                  double beta_m = 0.3) const;
 
@@ -106,9 +107,12 @@ private:
     template <typename T>
     std::array<std::vector<T>, 3> thread_lobes(const fiber::ThreadParams<T, 1>& t,
                                                const AzimuthalGeometry& g) const;
-    /// Lobe p's longitudinal distribution averaged over each theta_o bin, per radian.
+    /// Lobe p's longitudinal distribution averaged over each theta_o bin, per radian,
+    /// for roughness \p alpha and the tilt terms of fiber::scale_tilt_terms.
     template <typename T>
-    std::vector<T> longitudinal_bins(const T& alpha, double theta_i_deg) const;
+    std::vector<T> longitudinal_bins(
+        int p, const T& alpha, const std::pair<std::array<T, 3>, std::array<T, 3>>& tilt,
+        double theta_i_deg) const;
     template <typename T>
     std::vector<T> zhu_curve(std::span<const T> x, const AzimuthalGeometry& g) const;
 
@@ -140,9 +144,11 @@ std::vector<T> AzimuthalModel::curve(std::span<const T> x, int angle) const {
         return to_sim2d(lobes[0]);
     }
     std::vector<T> out(size_t(m_theta_bins) * size_t(g.bins), T(0));
+    const auto tilt = fiber::scale_tilt_terms(T(radians(thread.tilt)));
     for (int p = 0; p < 3; ++p) {
         std::vector<T> phi = to_sim2d(lobes[p]);
-        std::vector<T> theta = longitudinal_bins(thread.beta_m[size_t(p)], g.theta_i_deg);
+        std::vector<T> theta =
+            longitudinal_bins(p, thread.beta_m[size_t(p)], tilt, g.theta_i_deg);
         for (int t = 0; t < m_theta_bins; ++t)
             for (int k = 0; k < g.bins; ++k)
                 out[size_t(t) * g.bins + k] += theta[t] * phi[k];
@@ -194,8 +200,9 @@ std::array<std::vector<T>, 3> AzimuthalModel::thread_lobes(
 }
 
 template <typename T>
-std::vector<T> AzimuthalModel::longitudinal_bins(const T& alpha,
-                                                 double theta_i_deg) const {
+std::vector<T> AzimuthalModel::longitudinal_bins(
+    int p, const T& alpha, const std::pair<std::array<T, 3>, std::array<T, 3>>& tilt,
+    double theta_i_deg) const {
     using std::cos, std::sin;
     // 4-point Gauss-Legendre nodes and weights on [-1, 1].
     static constexpr double nodes[LongitudinalPoints] = {
@@ -210,9 +217,11 @@ std::vector<T> AzimuthalModel::longitudinal_bins(const T& alpha,
         const double mid = -PiOver2 + (t + 0.5) * width;
         for (int q = 0; q < LongitudinalPoints; ++q) {
             const double theta = mid + 0.5 * width * nodes[q];
-            // M(theta_i, theta_o) cos theta_o: energy per radian of theta_o.
-            out[t] += T(0.5 * weights[q] * cos(theta))
-                      * lobe.eval(cos_i, T(cos(theta)), sin_i, T(sin(theta)));
+            const auto [sin_o, cos_o] = fiber::tilted_outgoing(
+                p, T(sin(theta)), T(cos(theta)), tilt.first, tilt.second);
+            // M(theta_i, theta_o') cos theta_o: energy per radian of theta_o.
+            out[t] +=
+                T(0.5 * weights[q] * cos(theta)) * lobe.eval(cos_i, cos_o, sin_i, sin_o);
         }
     }
     return out;
