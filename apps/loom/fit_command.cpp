@@ -153,7 +153,8 @@ void run(FitArgs& a) {
             {"sim_sigma_a", g.sigma_a},
             {"mode", a.joint ? "joint" : "per-angle"},
             {"note",
-             "alpha (longitudinal roughness) is not fitted by azimuthal targets"}};
+             "alpha (longitudinal roughness) and the tilt are fitted by sim3d targets "
+             "only"}};
         write_file_atomic(path,
                           io::thread_to_json(*results[0].thread, source).dump(2) + "\n");
         spdlog::info("wrote the fitted thread to {}", path);

@@ -30,9 +30,9 @@ std::string describe_params(const fiber::ThreadParams<double, 3>& t) {
                 f.r0a, f.r0b, f.r0c, f.r1a, f.r2a, f.r2b, f.r2c);
     return fmt::format(
         "thread: sigma_a ({:.3f}, {:.3f}, {:.3f}) alpha ({:.3f}, {:.3f}, {:.3f}) "
-        "beta ({:.3f}, {:.3f}, {:.3f}) {} eta {:.3f}",
+        "beta ({:.3f}, {:.3f}, {:.3f}) tilt {:.2f} deg {} eta {:.3f}",
         t.sigma_a[0], t.sigma_a[1], t.sigma_a[2], t.beta_m[0], t.beta_m[1], t.beta_m[2],
-        t.beta_n[0], t.beta_n[1], t.beta_n[2], scale, t.eta);
+        t.beta_n[0], t.beta_n[1], t.beta_n[2], t.tilt, scale, t.eta);
 }
 
 std::string describe_params(const fiber::ChiangParams<double, 3>& c) {

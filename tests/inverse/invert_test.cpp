@@ -133,7 +133,7 @@ TEST(Invert, StopKeepsTheBestParameters) {
     EXPECT_FALSE(r.complete);
     EXPECT_EQ(r.best().iterations, 20);
     EXPECT_LE(r.best().loss, r.best().losses.front());
-    EXPECT_EQ(parameter_names().size(), 12u);
+    EXPECT_EQ(parameter_names().size(), 13u);
 }
 
 // The first evaluation of an inversion is at its initial parameters: every named
@@ -178,7 +178,7 @@ TEST(Invert, FitsEq5ScaleFactors) {
     const InvertResult r = invert(c, options);
     const fiber::ThreadParams<double, 3>& got = thread_of(r);
     EXPECT_EQ(got.scale.form, fiber::ScaleForm::Eq5);
-    EXPECT_EQ(parameter_names(fiber::ScaleForm::Eq5).size(), 16u);
+    EXPECT_EQ(parameter_names(fiber::ScaleForm::Eq5).size(), 17u);
     EXPECT_LT(r.best().loss, 1e-2 * r.best().losses.front());
     const fiber::ThreadParams<double, 3> t = truth();
     EXPECT_NEAR(got.scale(1.0)[0], t.scale.lambda[0], 0.1 * t.scale.lambda[0]);
