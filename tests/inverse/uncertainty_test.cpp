@@ -30,9 +30,9 @@ fit::NormalEquations normal_of(const std::vector<std::array<double, 2>>& a,
 const std::vector<fit::ParameterSpec> k_specs = {{"a", 0, -100, 100},
                                                  {"b", 0, -100, 100}};
 
-// Well determined: u = x, residual variance from the misfit, and the standard errors
-// those of ordinary least squares, sqrt(s^2 (A^T A)^-1_ii) (the weak prior adds 1/4 to
-// a precision of thousands).
+// Well determined: u = x, and the standard errors those of ordinary least squares,
+// sqrt(s^2 (A^T A)^-1_ii), for the variance s^2 that makes one standard error raise the
+// loss by 1 % (the weak prior adds 1/4 to a precision of thousands).
 TEST(Uncertainty, MatchesOrdinaryLeastSquares) {
     std::vector<std::array<double, 2>> a;
     std::vector<double> b;
@@ -50,9 +50,9 @@ TEST(Uncertainty, MatchesOrdinaryLeastSquares) {
     const std::array<double, 2> u = {(s11 * t0 - s01 * t1) / det,
                                      (s00 * t1 - s01 * t0) / det};
     const fit::NormalEquations ne = normal_of(a, b, u);
-    const double s2 = ne.loss / (40 - 2);
+    const double s2 = 0.01 * ne.loss;
     const std::vector<double> x = {u[0], u[1]}, identity = {1, 0, 0, 1};
-    const Uncertainty got = uncertainty(ne, 40, k_specs, x, identity);
+    const Uncertainty got = uncertainty(ne, k_specs, x, identity);
     ASSERT_EQ(got.parameters.size(), 2u);
     EXPECT_NEAR(got.parameters[0].standard_error, std::sqrt(s2 * s11 / det),
                 1e-3 * std::sqrt(s2 * s11 / det));
@@ -74,7 +74,7 @@ TEST(Uncertainty, FindsTheCombinationTheDataLeaveLoose) {
     const std::array<double, 2> u = {2, 2};
     const fit::NormalEquations ne = normal_of(a, b, u);
     const std::vector<double> x = {2, 2}, identity = {1, 0, 0, 1}, triple = {3, 0, 0, 3};
-    const Uncertainty got = uncertainty(ne, 30, k_specs, x, identity);
+    const Uncertainty got = uncertainty(ne, k_specs, x, identity);
     ASSERT_EQ(got.loose.size(), 1u);
     const LooseDirection& d = got.loose.front();
     ASSERT_EQ(d.weights.size(), 2u);
@@ -84,7 +84,7 @@ TEST(Uncertainty, FindsTheCombinationTheDataLeaveLoose) {
     EXPECT_NEAR(d.relative_error, 1.0, 1e-3);
     EXPECT_NE(d.describe().find("- 1 "), std::string::npos) << d.describe();
     EXPECT_NEAR(got.parameters[0].standard_error, std::sqrt(2.0), 1e-3);
-    const Uncertainty scaled = uncertainty(ne, 30, k_specs, x, triple);
+    const Uncertainty scaled = uncertainty(ne, k_specs, x, triple);
     EXPECT_NEAR(scaled.parameters[0].standard_error, 3 * std::sqrt(2.0), 1e-3);
 }
 

@@ -84,11 +84,6 @@ struct Problem {
         });
         return sum_normal_equations(parts);
     }
-    int residuals() const {
-        int m = 0;
-        for (const Target* t : targets) m += t->residuals;
-        return m;
-    }
 };
 
 /// Where a model's inversion stands; each stage starts where the previous one ended.
@@ -183,7 +178,7 @@ Uncertainty uncertainty_at(const Problem<N, P>& problem, std::span<const double>
         x.push_back(v.value());
         for (int k = 0; k < N; ++k) dx_du.push_back(v.derivatives()[k]);
     }
-    return uncertainty(normal, problem.residuals(), problem.specs, x, dx_du);
+    return uncertainty(normal, problem.specs, x, dx_du);
 }
 
 /// Each training photo refitted without it from \p u (the fit on all photos; at most

@@ -38,7 +38,6 @@ Target make_target(const Capture& capture, const Photo& photo,
             const std::size_t k = std::size_t(y) * std::size_t(rw) + std::size_t(x);
             t.pixels[k] = sum / float(d * d);
             t.mask[k] = m / float(d * d) > 0.5f ? 1.0f : 0.0f;
-            t.residuals += 3 * int(t.mask[k]);
             for (int c = 0; c < 3; ++c) t.norm += t.mask[k] * sqr(double(t.pixels[k][c]));
         }
     require(t.norm > 0,

@@ -22,8 +22,7 @@ struct Target {
     ReplayImage replay;
     std::vector<RGB> pixels;
     std::vector<float> mask;
-    double norm = 0;    ///< sum_masked |photo|^2
-    int residuals = 0;  ///< masked pixels times channels
+    double norm = 0;  ///< sum_masked |photo|^2
 };
 
 /// \brief \p photo recorded for replay at about \p size pixels along its longer side

@@ -23,7 +23,7 @@ std::string LooseDirection::describe() const {
     return fmt::format("{} (+-{:.0f} %)", out, 100 * relative_error);
 }
 
-Uncertainty uncertainty(const fit::NormalEquations& normal, int residuals,
+Uncertainty uncertainty(const fit::NormalEquations& normal,
                         std::span<const fit::ParameterSpec> specs,
                         std::span<const double> x, std::span<const double> dx_du) {
     const int n = int(specs.size());
@@ -34,7 +34,7 @@ Uncertainty uncertainty(const fit::NormalEquations& normal, int residuals,
     const Eigen::Map<const Eigen::Matrix<double, -1, -1, Eigen::RowMajor>> jtj(
         normal.jtj.data(), n, n),
         g(dx_du.data(), n, n);
-    const double variance = normal.loss / std::max(1, residuals - n);
+    const double variance = k_tolerated_loss_rise * normal.loss;
     Matrix precision = Matrix(jtj) / std::max(variance, 1e-300);
     precision.diagonal().array() += 0.25;
     const Matrix cov_u = precision.ldlt().solve(Matrix::Identity(n, n));

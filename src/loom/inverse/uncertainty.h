@@ -41,24 +41,29 @@ struct Uncertainty {
 /// A direction is loose where its relative standard error exceeds this.
 inline constexpr double k_loose_relative_error = 0.25;
 
+/// The rise of the loss, relative, that a change of one standard error makes.
+inline constexpr double k_tolerated_loss_rise = 0.01;
+
 /// \brief The uncertainty of the inverted parameters x(u) at the end of an inversion.
 ///
-/// With the least-squares residuals' variance s^2 = loss / (m - n) (m residuals, n
-/// parameters), the covariance of the unconstrained variables is
-///   C_u = (J^T J / s^2 + I / 4)^-1,
-/// the Gauss-Newton Hessian with a weak prior of standard deviation 2 on each u (the
-/// logit maps saturate beyond that, so a direction no photo constrains comes out with
-/// the spread of its whole box rather than an infinite one), and C_x = G C_u G^T with
-/// G = dx/du. A parameter's scale is max(|x|, 1 % of its box); the loose directions
-/// are the eigenvectors of C_x divided by the scales whose eigenvalues exceed
-/// k_loose_relative_error^2.
+/// A photo's residuals are neither independent nor pure noise (neighbouring pixels share
+/// the model's misfit and the replay's samples), so the textbook variance loss / (m - n)
+/// over m pixel residuals would make every parameter look determined to a fraction of a
+/// percent. The standard error here is instead the change that raises the loss by
+/// k_tolerated_loss_rise of itself, the other parameters refitted: with the Gauss-Newton
+/// model loss(u) = loss + du^T J^T J du, the covariance of the unconstrained variables is
+///   C_u = (J^T J / s^2 + I / 4)^-1,  s^2 = k_tolerated_loss_rise * loss,
+/// with a weak prior of standard deviation 2 on each u (the logit maps saturate beyond
+/// that, so a direction no photo constrains comes out with the spread of its whole box
+/// rather than an infinite one), and C_x = G C_u G^T with G = dx/du. A parameter's scale
+/// is max(|x|, 1 % of its box); the loose directions are the eigenvectors of C_x divided
+/// by the scales whose eigenvalues exceed k_loose_relative_error^2.
 ///
-/// \param normal    J^T J and the loss in the unconstrained variables (n x n)
-/// \param residuals m, the number of residuals
-/// \param specs     the parameters' names and boxes
-/// \param x         the parameter values
-/// \param dx_du     G, row-major n x n
-Uncertainty uncertainty(const fit::NormalEquations& normal, int residuals,
+/// \param normal J^T J and the loss in the unconstrained variables (n x n)
+/// \param specs  the parameters' names and boxes
+/// \param x      the parameter values
+/// \param dx_du  G, row-major n x n
+Uncertainty uncertainty(const fit::NormalEquations& normal,
                         std::span<const fit::ParameterSpec> specs,
                         std::span<const double> x, std::span<const double> dx_du);
 
