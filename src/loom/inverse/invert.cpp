@@ -65,24 +65,44 @@ struct Problem {
     P params(std::span<const double> u) const {
         return params_at(specs, u, base, free_eta);
     }
-    /// The loss and its gradient; the photos in parallel, summed in their order (the
+    /// Every chunk of every target (Target::chunks), the units of parallel work.
+    std::vector<std::pair<std::size_t, std::size_t>> chunks() const {
+        std::vector<std::pair<std::size_t, std::size_t>> out;
+        for (std::size_t i = 0; i < targets.size(); ++i)
+            for (std::size_t k = 0; k < targets[i]->chunk_count(); ++k)
+                out.emplace_back(i, k);
+        return out;
+    }
+    /// The loss and its gradient; the chunks in parallel, summed in their order (the
     /// same at any thread count).
     Dual<N> loss(std::span<const double> u) const {
-        const auto p = dual_params(u);
-        std::vector<Dual<N>> losses(targets.size());
-        parallel_for(targets.size(),
-                     [&](std::uint64_t i) { losses[i] = target_loss(*targets[i], p); });
+        const fiber::model_of_t<decltype(dual_params(u))> model(dual_params(u));
+        const auto units = chunks();
+        std::vector<Dual<N>> parts(units.size());
+        parallel_for(units.size(), [&](std::uint64_t j) {
+            parts[j] = chunk_loss(*targets[units[j].first], units[j].second, model);
+        });
         Dual<N> sum(0);
-        for (const Dual<N>& l : losses) sum += l;
+        std::vector<Dual<N>> per_target(targets.size());
+        for (std::size_t i = 0; i < targets.size(); ++i)
+            per_target[i] = Dual<N>(targets[i]->untouched);
+        for (std::size_t j = 0; j < units.size(); ++j)
+            per_target[units[j].first] += parts[j];
+        for (std::size_t i = 0; i < targets.size(); ++i)
+            sum += per_target[i] / targets[i]->norm;
         return sum;
     }
     fit::NormalEquations normal_equations(std::span<const double> u) const {
-        const auto p = dual_params(u);
-        std::vector<fit::NormalEquations> parts(targets.size());
-        parallel_for(targets.size(), [&](std::uint64_t i) {
-            parts[i] = target_normal_equations<N>(*targets[i], p);
+        const fiber::model_of_t<decltype(dual_params(u))> model(dual_params(u));
+        const auto units = chunks();
+        std::vector<fit::NormalEquations> parts(units.size());
+        parallel_for(units.size(), [&](std::uint64_t j) {
+            parts[j] = chunk_normal_equations<N>(*targets[units[j].first],
+                                                 units[j].second, model);
         });
-        return sum_normal_equations(parts);
+        fit::NormalEquations sum = sum_normal_equations(parts);
+        for (const Target* t : targets) sum.loss += t->untouched / t->norm;
+        return sum;
     }
 };
 

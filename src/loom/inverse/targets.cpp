@@ -43,6 +43,23 @@ Target make_target(const Capture& capture, const Photo& photo,
     require(t.norm > 0,
             fmt::format("photo '{}' is black where its mask counts", photo.name),
             "invert");
+    // Chunks of at least k_chunk_records records, cut where a pixel's records begin.
+    constexpr std::size_t k_chunk_records = 4096;
+    const std::vector<ReplayRecord>& records = t.replay.records;
+    std::vector<bool> touched(t.pixels.size(), false);
+    t.chunks.push_back(0);
+    for (std::size_t i = 0; i < records.size(); ++i) {
+        touched[records[i].pixel] = true;
+        if (i > 0 && records[i].pixel != records[i - 1].pixel
+            && i - t.chunks.back() >= k_chunk_records)
+            t.chunks.push_back(i);
+    }
+    t.chunks.push_back(records.size());
+    for (std::size_t k = 0; k < t.pixels.size(); ++k)
+        for (int c = 0; c < 3 && !touched[k]; ++c)
+            t.untouched +=
+                t.mask[k]
+                * sqr(double(t.replay.background[k][c]) - double(t.pixels[k][c]));
     return t;
 }
 
