@@ -68,6 +68,8 @@ void add_model_options(CLI::App& cmd, ModelArgs& args) {
         ->check(CLI::Range(1.0001, 4.0))
         ->capture_default_str();
     cmd.add_flag("--free-eta", args.free_eta, "Invert the index of refraction too");
+    cmd.add_flag("--no-tilt", args.no_tilt,
+                 "Hold the cuticle tilt at 0 (the thread model is then eq. 4 exactly)");
     cmd.add_option("--heldout", args.heldout,
                    "Photos not trained on (loom.capture/1): each model is validated on "
                    "them");
@@ -79,6 +81,7 @@ void apply_model_options(const ModelArgs& args, inverse::InvertOptions& options,
     options.initial.eta = args.eta;
     options.initial_chiang.eta = args.eta;
     options.free_eta = args.free_eta;
+    options.free_tilt = !args.no_tilt;
     if (!args.heldout.empty()) {
         heldout = io::read_capture_file(args.heldout);
         options.heldout = &heldout;

@@ -18,14 +18,16 @@ struct ModelArgs {
     std::string model = "auto";
     double eta = 1.55;
     bool free_eta = false;
+    bool no_tilt = false;
     std::string heldout;  ///< a loom.capture/1 file, or empty
 };
 
-/// Adds --model, --eta, --free-eta and --heldout to \p cmd.
+/// Adds --model, --eta, --free-eta, --no-tilt and --heldout to \p cmd.
 void add_model_options(CLI::App& cmd, ModelArgs& args);
 
-/// \brief Sets \p options' model, eta (both models' initial index) and free_eta from
-/// \p args; reads args.heldout into \p heldout (if given) and points the options at it.
+/// \brief Sets \p options' model, eta (both models' initial index), free_eta and
+/// free_tilt from \p args; reads args.heldout into \p heldout (if given) and points the
+/// options at it.
 void apply_model_options(const ModelArgs& args, inverse::InvertOptions& options,
                          inverse::Capture& heldout);
 

@@ -87,6 +87,17 @@ TEST(InvertModels, FreeEtaInvertsTheIndex) {
     EXPECT_NEAR(got.eta, 1.6, 0.01);
 }
 
+// With the tilt held, five parameters move and the tilt stays at its initial 0.
+TEST(InvertModels, HeldTiltStaysAtZero) {
+    const Capture c = replayed_capture(chiang_truth(), 16, 2, 4);
+    InvertOptions options = quick_options(ModelChoice::Chiang);
+    options.free_tilt = false;
+    options.stages = {{0, 4, 20, 2}};
+    const InvertResult r = invert(c, options);
+    EXPECT_EQ(std::get<ChiangP>(r.best().params).alpha, 0.0);
+    EXPECT_EQ(r.best().uncertainty.parameters.size(), 5u);
+}
+
 // auto fits both models and keeps the one that predicts the photos it was not fitted to
 // (each refitted without one photo in turn): for photos of a Chiang fiber, chiang. The
 // chiang fit within auto is the chiang fit alone.

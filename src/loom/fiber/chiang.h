@@ -44,7 +44,7 @@ constexpr void for_each_param(ChiangParams<T, N>& c, F&& f) {
     for (int i = 0; i < N; ++i) f(ParamInfo{sigma_a_name<N>(i), 0, 30}, c.sigma_a[i]);
     f(ParamInfo{"beta_m", 0.01, 1}, c.beta_m);
     f(ParamInfo{"beta_n", 0.01, 1}, c.beta_n);
-    f(ParamInfo{"alpha", -10, 10}, c.alpha);
+    f(ParamInfo{"alpha", -10, 10, 0.05, ParamFlags::Tilt}, c.alpha);
 }
 
 /// The same fiber in another scalar type.

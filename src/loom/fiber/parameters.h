@@ -19,6 +19,8 @@ enum class ParamFlags : std::uint8_t {
     /// transmittance, so it trades off against sigma_a (the inversion moves it divided by
     /// an absorption factor, inverse/invert.cpp).
     Attenuated = 2,
+    /// A cuticle-scale tilt: an inversion may hold it at its value (0: no tilt).
+    Tilt = 4,
 };
 
 /// True if \p flags holds \p flag.

@@ -54,6 +54,9 @@ struct ScaleFactors {
     }
 };
 
+/// The largest scale factor lambda_p that ThreadBcsdf accepts.
+inline constexpr double k_max_lambda = 1e3;
+
 /// Parameters of a thread BCSDF (ThreadBcsdf). Lengths in units of the thread radius,
 /// angles in degrees.
 template <typename T, int N>
@@ -82,7 +85,7 @@ constexpr void for_each_param(ThreadParams<T, N>& t, F&& f) {
     for (int i = 0; i < N; ++i) f(ParamInfo{sigma_a_name<N>(i), 0, 30}, t.sigma_a[i]);
     for (std::size_t p = 0; p < 3; ++p) f(ParamInfo{alpha[p], 0.01, 1}, t.beta_m[p]);
     for (std::size_t p = 0; p < 3; ++p) f(ParamInfo{beta[p], 0.01, 1}, t.beta_n[p]);
-    f(ParamInfo{"tilt", -10, 10}, t.tilt);
+    f(ParamInfo{"tilt", -10, 10, 0.05, ParamFlags::Tilt}, t.tilt);
     ScaleFactors<T>& s = t.scale;
     if (s.form == ScaleForm::Constant) {
         for (std::size_t p = 0; p < 3; ++p)
@@ -237,7 +240,7 @@ private:
         const ScaleFactors<T>& s = params.scale;
         if (s.form == ScaleForm::Constant) {
             for (int p = 0; p < lobes; ++p)
-                check_range(fmt::format("lambda_{}", p), s.lambda[p], 0.0, 1e3);
+                check_range(fmt::format("lambda_{}", p), s.lambda[p], 0.0, k_max_lambda);
         } else {
             for (auto [parameter, x] : {std::pair{"r0a", s.r0a},
                                         {"r0b", s.r0b},

@@ -20,25 +20,27 @@ namespace {
 using ThreadP = fiber::ThreadParams<double, 3>;
 using ChiangP = fiber::ChiangParams<double, 3>;
 
-/// The inverted parameter counts a model can have: with and without eta, and for the
-/// thread with either scale form. (Dual<N> needs N at compile time.)
+/// The inverted parameter counts a model can have: with and without eta and the tilt,
+/// and for the thread with either scale form. (Dual<N> needs N at compile time.)
 template <typename P>
-constexpr std::array<int, 4> possible_counts() {
-    if constexpr (std::is_same_v<P, ThreadP>) {
-        ThreadP constant, eq5;
-        eq5.scale.form = fiber::ScaleForm::Eq5;
-        return {inverted_count(constant, false), inverted_count(constant, true),
-                inverted_count(eq5, false), inverted_count(eq5, true)};
-    } else {
-        const P p;
-        return {inverted_count(p, false), inverted_count(p, true), 0, 0};
-    }
+constexpr std::array<int, 8> possible_counts() {
+    std::array<int, 8> counts{};
+    std::size_t i = 0;
+    for (const fiber::ScaleForm form :
+         {fiber::ScaleForm::Constant, fiber::ScaleForm::Eq5})
+        for (const bool eta : {false, true})
+            for (const bool tilt : {false, true}) {
+                P p;
+                if constexpr (std::is_same_v<P, ThreadP>) p.scale.form = form;
+                counts[i++] = inverted_count(p, ParameterChoice{eta, tilt});
+            }
+    return counts;
 }
 
 /// Calls \p f(std::integral_constant<int, n>{}) for \p n, one of possible_counts<P>().
 template <typename P, typename F>
 void with_dual_size(int n, F&& f) {
-    constexpr std::array<int, 4> counts = possible_counts<P>();
+    constexpr std::array<int, 8> counts = possible_counts<P>();
     const bool found = [&]<std::size_t... I>(std::index_sequence<I...>) {
         return ((n == counts[I] && (f(std::integral_constant<int, counts[I]>{}), true))
                 || ...);
@@ -54,16 +56,16 @@ struct Problem {
     std::vector<const Target*> targets;
     std::vector<fit::ParameterSpec> specs;
     P base;
-    bool free_eta = false;
+    ParameterChoice choice;
 
     /// The parameters at u with d/du.
     auto dual_params(std::span<const double> u) const {
         std::vector<Dual<N>> du;
         for (int i = 0; i < N; ++i) du.push_back(make_variable<N>(u[std::size_t(i)], i));
-        return params_at(specs, std::span<const Dual<N>>(du), base, free_eta);
+        return params_at(specs, std::span<const Dual<N>>(du), base, choice);
     }
     P params(std::span<const double> u) const {
-        return params_at(specs, u, base, free_eta);
+        return params_at(specs, u, base, choice);
     }
     /// Every chunk of every target (Target::chunks), the units of parallel work.
     std::vector<std::pair<std::size_t, std::size_t>> chunks() const {
@@ -194,7 +196,7 @@ Uncertainty uncertainty_at(const Problem<N, P>& problem, std::span<const double>
     const fit::NormalEquations normal = problem.normal_equations(u);
     const auto p = problem.dual_params(u);
     std::vector<double> x, dx_du;
-    for (const Dual<N>& v : inverted_values(p, problem.free_eta)) {
+    for (const Dual<N>& v : inverted_values(p, problem.choice)) {
         x.push_back(v.value());
         for (int k = 0; k < N; ++k) dx_du.push_back(v.derivatives()[k]);
     }
@@ -238,11 +240,12 @@ template <typename P>
 ModelFit invert_model(const Capture& capture, const InvertOptions& options,
                       bool rotation) {
     ModelRun<P> run{options, initial_params<P>(options), {}};
-    const int n = inverted_count(run.params, options.free_eta);
+    const ParameterChoice choice{options.free_eta, options.free_tilt};
+    const int n = inverted_count(run.params, choice);
     with_dual_size<P>(n, [&](auto size) {
         constexpr int N = decltype(size)::value;
         Problem<N, P> problem;
-        problem.free_eta = options.free_eta;
+        problem.choice = choice;
         std::vector<Target> targets;
         std::vector<double> u;
         for (std::size_t s = 0; s < options.stages.size() && run.fit.complete; ++s) {
@@ -253,7 +256,7 @@ ModelFit invert_model(const Capture& capture, const InvertOptions& options,
                              stage.size, stage.spp, options.vertices, options.seed + s);
             problem.targets.clear();
             for (const Target& t : targets) problem.targets.push_back(&t);
-            problem.specs = parameter_specs(run.params, options.free_eta);
+            problem.specs = parameter_specs(run.params, choice);
             problem.base = run.params;
             u = run_stage(problem, stage, int(s), run);
         }

@@ -90,6 +90,9 @@ struct InvertOptions {
     fiber::ThreadParams<double, 3> initial = default_initial();
     fiber::ChiangParams<double, 3> initial_chiang = default_initial_chiang();
     bool free_eta = false;
+    /// false: both models' cuticle tilt held at its initial value (0 by default: the
+    /// thread is then the supplement's eq. 4 exactly).
+    bool free_tilt = true;
     /// The thread's scale factors inverted: three constants, or eq. 5's seven
     /// coefficients (from the initial lambdas if those are constants).
     fiber::ScaleForm scale = fiber::ScaleForm::Constant;

@@ -16,22 +16,30 @@
 
 namespace loom::inverse {
 
+/// Which parameters an inversion moves beyond a model's free ones, or holds.
+struct ParameterChoice {
+    bool eta = false;  ///< the index too (fixed by default)
+    bool tilt = true;  ///< false: the cuticle tilt held at its value
+};
+
 /// \brief Calls \p f(info, value) for every parameter of \p params an inversion moves:
-/// the free ones, and the index eta (fixed by default) if \p free_eta.
+/// the free ones and, as \p choice says, the index; without the tilt if it is held.
 template <typename P, typename F>
-constexpr void for_each_inverted_param(P& params, bool free_eta, F&& f) {
+constexpr void for_each_inverted_param(P& params, ParameterChoice choice, F&& f) {
     fiber::for_each_param(params, [&](const fiber::ParamInfo& info, auto& value) {
-        if (!fiber::has_flag(info.flags, fiber::ParamFlags::Fixed)
-            || (free_eta && info.name == "eta"))
-            f(info, value);
+        const bool free = !fiber::has_flag(info.flags, fiber::ParamFlags::Fixed)
+                          || (choice.eta && info.name == "eta");
+        const bool held =
+            !choice.tilt && fiber::has_flag(info.flags, fiber::ParamFlags::Tilt);
+        if (free && !held) f(info, value);
     });
 }
 
 /// The number of parameters for_each_inverted_param() visits.
 template <typename P>
-constexpr int inverted_count(P params, bool free_eta) {
+constexpr int inverted_count(P params, ParameterChoice choice) {
     int n = 0;
-    for_each_inverted_param(params, free_eta, [&](const auto&, const auto&) { ++n; });
+    for_each_inverted_param(params, choice, [&](const auto&, const auto&) { ++n; });
     return n;
 }
 
@@ -49,10 +57,10 @@ T transmitted_scale(const Spectrum<T, 3>& sigma_a) {
 /// (fiber::ParamFlags::Attenuated) moved divided by transmitted_scale, what the photos
 /// determine best.
 template <typename P>
-std::vector<fit::ParameterSpec> parameter_specs(P params, bool free_eta) {
+std::vector<fit::ParameterSpec> parameter_specs(P params, ParameterChoice choice) {
     const double transmitted = transmitted_scale(params.sigma_a);
     std::vector<fit::ParameterSpec> specs;
-    for_each_inverted_param(params, free_eta, [&](const fiber::ParamInfo& p, double x) {
+    for_each_inverted_param(params, choice, [&](const fiber::ParamInfo& p, double x) {
         if (fiber::has_flag(p.flags, fiber::ParamFlags::Attenuated)) x /= transmitted;
         specs.push_back({std::string(p.name), x, p.lo, p.hi, p.rate});
     });
@@ -74,27 +82,29 @@ inline std::vector<double> unconstrained_start(
 /// \p base with its inverted parameters replaced (parameter_specs()'s inverse).
 template <typename T, typename P>
 auto params_at(std::span<const fit::ParameterSpec> specs, std::span<const T> u,
-               const P& base, bool free_eta) {
+               const P& base, ParameterChoice choice) {
     auto params = fiber::cast_params<T>(base);
     std::size_t i = 0;
-    for_each_inverted_param(params, free_eta, [&](const fiber::ParamInfo&, T& value) {
+    for_each_inverted_param(params, choice, [&](const fiber::ParamInfo&, T& value) {
         value = fit::from_unconstrained(specs[i], u[i]);
         ++i;
     });
     const T transmitted = transmitted_scale(params.sigma_a);
-    for_each_inverted_param(params, free_eta, [&](const fiber::ParamInfo& p, T& value) {
+    // Capped at what the model accepts: an absorbing thread's e^{2 mean sigma_a} can
+    // carry a lambda of the box [0, 1] far past it.
+    for_each_inverted_param(params, choice, [&](const fiber::ParamInfo& p, T& value) {
         if (fiber::has_flag(p.flags, fiber::ParamFlags::Attenuated))
-            value = value * transmitted;
+            value = clamp(T(value * transmitted), 0.0, fiber::k_max_lambda);
     });
     return params;
 }
 
 /// \brief The inverted parameters of \p params, in for_each_inverted_param's order.
 template <typename P>
-std::vector<typename P::Scalar> inverted_values(P params, bool free_eta) {
+std::vector<typename P::Scalar> inverted_values(P params, ParameterChoice choice) {
     std::vector<typename P::Scalar> out;
     for_each_inverted_param(
-        params, free_eta, [&](const auto&, const auto& value) { out.push_back(value); });
+        params, choice, [&](const auto&, const auto& value) { out.push_back(value); });
     return out;
 }
 
