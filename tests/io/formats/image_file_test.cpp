@@ -293,6 +293,32 @@ TEST(ImageFile, PfmReadsBigEndianGreyWithScale) {
     EXPECT_EQ(image(0, 1), Rgb(0.5f));
 }
 
+// A hand-made 2 x 2 RGB file, floats 1..12 in file order, in both byte orders (the sign
+// of the scale), scale magnitude 0.5: the first row stored is the image's bottom one,
+// pixels left to right, channels r g b, every value halved.
+TEST(ImageFile, PfmScaleSignIsTheByteOrderAndItsMagnitudeScales) {
+    TempDir dir("image_pfm_order");
+    for (const bool little : {true, false}) {
+        std::string bytes = little ? "PF\n2 2\n-0.5\n" : "PF\n2 2\n0.5\n";
+        for (int k = 1; k <= 12; ++k) {
+            const auto bits = std::bit_cast<std::uint32_t>(float(k));
+            if (little)
+                for (int i = 0; i < 4; ++i)
+                    bytes.push_back(char((bits >> (8 * i)) & 0xffu));
+            else
+                put_be32(bytes, bits);
+        }
+        const render::Image image =
+            read_image(dir.write(little ? "le.pfm" : "be.pfm", bytes));
+        ASSERT_EQ(image.width, 2);
+        ASSERT_EQ(image.height, 2);
+        EXPECT_EQ(image(0, 1), Rgb(0.5f, 1.0f, 1.5f)) << little;  // bottom left
+        EXPECT_EQ(image(1, 1), Rgb(2.0f, 2.5f, 3.0f)) << little;
+        EXPECT_EQ(image(0, 0), Rgb(3.5f, 4.0f, 4.5f)) << little;  // top left
+        EXPECT_EQ(image(1, 0), Rgb(5.0f, 5.5f, 6.0f)) << little;
+    }
+}
+
 TEST(ImageFile, PngRoundTripIsWithinEightBitQuantisation) {
     TempDir dir("image_png");
     render::Image image(64, 3);
