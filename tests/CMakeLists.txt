@@ -59,7 +59,9 @@ loom_test_suite(render_tests LABEL fast
     LIBS loom_render loom_test_support)
 
 loom_test_suite(inverse_tests LABEL fast
-    SOURCES inverse/invert_test.cpp inverse/replay_test.cpp inverse/synthetic_test.cpp
+    SOURCES inverse/invert_test.cpp inverse/invert_models_test.cpp
+        inverse/photo_lighting_test.cpp inverse/replay_test.cpp inverse/synthetic_test.cpp
+        inverse/uncertainty_test.cpp
     LIBS loom_inverse)
 
 loom_test_suite(predict_tests LABEL fast
@@ -74,7 +76,8 @@ loom_test_suite(io_tests LABEL fast
             io/formats/circles_file_test.cpp io/formats/curve_file_test.cpp
             io/formats/image_file_test.cpp io/formats/mesh_file_test.cpp
             io/formats/wif_file_test.cpp
-            io/schemas/capture_json_test.cpp io/schemas/fit_json_test.cpp
+            io/schemas/capture_json_test.cpp io/schemas/fiber_json_test.cpp
+            io/schemas/fit_json_test.cpp
             io/schemas/sim2d_json_test.cpp io/schemas/sim2d_read_test.cpp
     LIBS loom_io OpenEXR::OpenEXR)
 target_compile_definitions(io_tests PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
