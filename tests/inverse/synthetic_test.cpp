@@ -6,6 +6,7 @@
 
 #include <loom/core/error.h>
 #include <loom/inverse/capture.h>
+#include <loom/inverse/photo_lighting.h>
 #include <loom/inverse/replay.h>
 #include <loom/inverse/synthetic.h>
 #include <loom/render/camera.h>
@@ -67,11 +68,10 @@ TEST(Synthetic, SingleFiberIsOneCurveOfItsRadiusOnTheAxis) {
                 1.5, 1e-4);
 }
 
-// The light's angle around the thread's axis from the camera: each validation view's
-// designed angle (synthetic.h), backlit beyond 120 degrees; a directional light counts
-// by where it comes from; a photo without point or directional light is not backlit.
+// The light's angle around the thread's axis from the camera (photo_lighting.h): each
+// validation view's designed angle (synthetic.h), backlit beyond 120 degrees.
 TEST(Synthetic, ValidationViewsAreBacklitWhereTheLightIsBehindTheThread) {
-    const StraightThread t = single_fiber();
+    const ThreadAxis axis = thread_axis(straight_thread_curves(single_fiber()));
     const std::vector<Photo> views = validation_views(16);
     const std::vector<std::pair<std::string, double>> want = {
         {"front", 20.05},    {"top", 90},        {"bottom", 90},          {"side", 17.19},
@@ -79,17 +79,10 @@ TEST(Synthetic, ValidationViewsAreBacklitWhereTheLightIsBehindTheThread) {
     ASSERT_EQ(views.size(), want.size());
     for (std::size_t k = 0; k < views.size(); ++k) {
         EXPECT_EQ(views[k].name, want[k].first);
-        EXPECT_NEAR(light_angle_around_axis(views[k], t) * 180 / Pi, want[k].second, 0.01)
+        EXPECT_NEAR(light_azimuth_from_camera(axis, views[k]), want[k].second, 0.01)
             << views[k].name;
-        EXPECT_EQ(is_backlit(views[k], t), want[k].second > 120) << views[k].name;
+        EXPECT_EQ(is_backlit(axis, views[k]), want[k].second > 120) << views[k].name;
     }
-    Photo p = views[0];                                        // the camera at +z
-    p.lights = {render::DirectionalLight{{0, 0, 1}, RGB(1)}};  // travels to +z: behind
-    EXPECT_NEAR(light_angle_around_axis(p, t), Pi, 1e-6);
-    EXPECT_TRUE(is_backlit(p, t));
-    p.lights = {render::ConstantLight{RGB(1)}};
-    EXPECT_TRUE(std::isnan(light_angle_around_axis(p, t)));
-    EXPECT_FALSE(is_backlit(p, t));
 }
 
 // Both splits train on front, top, bottom and side; the backlit view is trained on or
@@ -114,8 +107,9 @@ TEST(Synthetic, ValidationCaptureHoldsOutABacklitViewInBothSplits) {
         EXPECT_EQ(v.training.thread.strand_count(), 2u);
         EXPECT_EQ(v.heldout.thread.points, v.training.thread.points);
         EXPECT_EQ(v.training.thread_radius, t.thread_radius);
+        const ThreadAxis axis = thread_axis(v.training.thread);
         int backlit = 0;
-        for (const Photo& p : v.training.photos) backlit += is_backlit(p, t);
+        for (const Photo& p : v.training.photos) backlit += is_backlit(axis, p);
         EXPECT_EQ(backlit, train_backlit ? 1 : 0);
     }
 }

@@ -1,6 +1,4 @@
-#include <Eigen/Geometry>
 #include <cmath>
-#include <limits>
 
 #include <fmt/format.h>
 
@@ -99,38 +97,6 @@ StraightThread single_fiber(double radius) {
 
 std::vector<Photo> validation_views(int size) {
     return photos_of(k_validation_views, size);
-}
-
-double light_angle_around_axis(const Photo& photo, const StraightThread& thread) {
-    const Eigen::Vector3d start(thread.start.x, thread.start.y, thread.start.z);
-    const Eigen::Vector3d axis =
-        Eigen::Vector3d(thread.end.x, thread.end.y, thread.end.z) - start;
-    // The part of v across the axis.
-    auto across = [&](const Eigen::Vector3d& v) {
-        return Eigen::Vector3d(v - v.dot(axis) / axis.squaredNorm() * axis);
-    };
-    const Eigen::Vector3d camera =
-        across(photo.camera.to_world.block<3, 1>(0, 3) - start);
-    Eigen::Vector3d light = Eigen::Vector3d::Zero();
-    for (const render::Light& l : photo.lights) {
-        if (const auto* p = std::get_if<render::PointLight>(&l)) {
-            light = across(Eigen::Vector3d(p->position.x, p->position.y, p->position.z)
-                           - start);
-            break;
-        }
-        if (const auto* d = std::get_if<render::DirectionalLight>(&l)) {
-            light =
-                across(-Eigen::Vector3d(d->direction.x, d->direction.y, d->direction.z));
-            break;
-        }
-    }
-    if (camera.squaredNorm() == 0 || light.squaredNorm() == 0)
-        return std::numeric_limits<double>::quiet_NaN();
-    return std::atan2(camera.cross(light).norm(), camera.dot(light));
-}
-
-bool is_backlit(const Photo& photo, const StraightThread& thread) {
-    return light_angle_around_axis(photo, thread) > radians(120.0);
 }
 
 ValidationCapture validation_capture(const StraightThread& thread, int size,

@@ -43,18 +43,9 @@ StraightThread single_fiber(double radius = 0.12);
 ///   - `oblique`: seen from above and along the axis, lit from the front (69 degrees
 ///     around the axis from the camera);
 ///   - `back-oblique`: seen from below and along the axis, lit from behind (140 degrees).
-/// Backlit (is_backlit()): `backlit` and `back-oblique`, the others not.
+/// Backlit (photo_lighting.h's is_backlit(): the light more than 120 degrees around the
+/// axis from the camera): `backlit` and `back-oblique`, the others not.
 std::vector<Photo> validation_views(int size);
-
-/// \brief The angle in [0, pi] around \p thread's axis (the line from its start to its
-/// end) between the camera of \p photo and its first point or directional light (0: lit
-/// from the camera's side; pi: from straight behind the thread); NaN if the photo has
-/// neither, or the camera or the light lies on the axis line.
-double light_angle_around_axis(const Photo& photo, const StraightThread& thread);
-
-/// \brief A backlit photo: light_angle_around_axis() over 120 degrees, the photos that
-/// see light transmitted through the thread (the TT lobe); false where it is NaN.
-bool is_backlit(const Photo& photo, const StraightThread& thread);
 
 /// A validation capture of \p thread split into the photos to train on and to hold out.
 struct ValidationCapture {
