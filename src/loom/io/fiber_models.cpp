@@ -52,6 +52,14 @@ void scale_longitudinal_roughness(fiber::ChiangParams<double, 3>& p, double fact
     p.beta_m *= factor;
 }
 
+/// Sets the cuticle tilt of \p p to \p degrees.
+void set_tilt(fiber::ThreadParams<double, 3>& p, double degrees) {
+    p.tilt = degrees;
+}
+void set_tilt(fiber::ChiangParams<double, 3>& p, double degrees) {
+    p.alpha = degrees;
+}
+
 /// The fiber material of \p bsdf if its type is \p Model's name.
 template <typename Model>
 std::optional<render::Material> build_if_named(const SceneObject& bsdf) {
@@ -113,6 +121,7 @@ render::Material FiberModelIo<fiber::ThreadBcsdf<Float, 3>>::build(
                 const RGB sigma_a = bsdf.get_rgb("sigma_a");
                 for (int i = 0; i < 3; ++i) p.sigma_a[i] = double(sigma_a[i]);
             }
+            if (has(bsdf, "scale_tilt")) set_tilt(p, bsdf.get_float("scale_tilt"));
             scale_longitudinal_roughness(p, alpha_scale);
         },
         fiber_params);

@@ -54,8 +54,9 @@ template <>
 struct FiberModelIo<fiber::ThreadBcsdf<Float, 3>> {
     using Params = fiber::ThreadParams<double, 3>;
 
-    /// \brief The thread or fiber of \p bsdf's file, its sigma_a replaced if given and
-    /// its longitudinal roughnesses times alpha_scale. Throws Error for a missing or
+    /// \brief The thread or fiber of \p bsdf's file, its sigma_a and cuticle tilt
+    /// replaced if given (sigma_a, scale_tilt) and its longitudinal roughnesses times
+    /// alpha_scale. Throws Error for a missing or
     /// invalid file, or a value out of range.
     static render::Material build(const SceneObject& bsdf);
 

@@ -17,15 +17,6 @@ ordered_json bound(double x) {
     return std::isfinite(x) ? ordered_json(x) : ordered_json();
 }
 
-/// One value per lobe or channel: exactly three numbers.
-std::array<double, 3> triple(const nlohmann::json& j, const char* key,
-                             const std::string& where) {
-    const nlohmann::json v = field<nlohmann::json>(j, key, where);
-    if (!v.is_array() || v.size() != 3)
-        throw Error(fmt::format("field '{}' must hold 3 numbers", key), where);
-    return field<std::array<double, 3>>(j, key, where);
-}
-
 }  // namespace
 
 ordered_json fit_to_json(const std::vector<fit::FitResult>& results,
@@ -101,6 +92,7 @@ ordered_json thread_to_json(const fiber::ThreadParams<double, 3>& t,
             {"sigma_a", {t.sigma_a[0], t.sigma_a[1], t.sigma_a[2]}},
             {"alpha", t.beta_m},
             {"beta", t.beta_n},
+            {"tilt_deg", t.tilt},
             {"scale", scale},
             {"source", source}};
 }
@@ -109,17 +101,22 @@ fiber::ThreadParams<double, 3> read_thread_file(const std::filesystem::path& pat
     const std::string where = path.string();
     const nlohmann::json doc = read_json_document(path, {"loom.thread/1"});
 
+    const std::string model = optional_field<std::string>(doc, "model", "thread", where);
+    if (model != "thread")
+        throw Error(fmt::format("holds a fiber of model '{}', not a thread BCSDF", model),
+                    where);
     fiber::ThreadParams<double, 3> t;
     t.eta = field<double>(doc, "eta", where);
-    auto sigma = triple(doc, "sigma_a", where);
+    auto sigma = number_triple(doc, "sigma_a", where);
     t.sigma_a = Spectrum<double, 3>(sigma[0], sigma[1], sigma[2]);
-    t.beta_m = triple(doc, "alpha", where);
-    t.beta_n = triple(doc, "beta", where);
+    t.beta_m = number_triple(doc, "alpha", where);
+    t.beta_n = number_triple(doc, "beta", where);
+    t.tilt = optional_field<double>(doc, "tilt_deg", 0.0, where);
     const nlohmann::json scale = field<nlohmann::json>(doc, "scale", where);
     const std::string form = field<std::string>(scale, "form", where);
     if (form == "constant") {
         t.scale.form = fiber::ScaleForm::Constant;
-        t.scale.lambda = triple(scale, "lambda", where);
+        t.scale.lambda = number_triple(scale, "lambda", where);
     } else if (form == "eq5") {
         t.scale.form = fiber::ScaleForm::Eq5;
         t.scale.r0a = field<double>(scale, "r0a", where);
