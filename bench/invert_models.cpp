@@ -11,7 +11,8 @@
 // absorption x cuticle tilt 0, 2 and 4 degrees; (b) 2-ply threads of Chiang fibers
 // (inverse::synthetic_thread()); (c) 2-ply threads of the thread BCSDF
 // (invert_roundtrip's sets). Each is trained on the 4 photos without the backlit one
-// (`-4v`) and on the 5 with it (`-5v`); the views not trained on are held out and passed
+// (`-4v`) and on the 5 with it (`-5v`); the tilt-4 fibers also by the thread model with
+// its tilt held at 0 (`thread-no-tilt`); the views not trained on are held out and passed
 // to the inversion as its validation photos. Photos are rendered at --size (default 128)
 // pixels square and
 // --spp (default 64) samples per pixel from seed A, and again from seed B with the true
@@ -454,8 +455,9 @@ int main(int argc, char** argv) {
                      settings.model.c_str(), usage);
         return 2;
     }
-    // quick: a quarter of the default stages' work (InvertOptions), for the many cases.
-    if (settings.stages == "quick") options.stages = {{32, 32, 100}, {64, 32, 40, 8}};
+    // quick: the thread inverted with the Chiang fiber's stages, a quarter of its
+    // default work (InvertOptions), for the many cases.
+    if (settings.stages == "quick") options.stages = options.chiang_stages;
     nlohmann::ordered_json report = nlohmann::json::array();
     std::string table;
     Timer total;
@@ -486,6 +488,19 @@ int main(int argc, char** argv) {
                 if (std::find(run.warnings.begin(), run.warnings.end(), w)
                     == run.warnings.end())
                     run.warnings.push_back(w);
+        }
+        // The thread model without its tilt, on the tilted single fibers: what the tilt
+        // adds (the "with tilt beats it without").
+        if (c.group == 'a' && c.name.find("tilt4") != std::string::npos
+            && options.model == inverse::ModelChoice::Auto) {
+            inverse::InvertOptions untilted = options;
+            untilted.model = inverse::ModelChoice::Thread;
+            untilted.free_tilt = false;
+            CaseInversion r = invert_case(photos.photos, untilted);
+            for (Inversion& inv : r.fits) inv.model = "thread-no-tilt";
+            std::printf("  thread without tilt: %.1f s%s%s\n", r.seconds,
+                        r.failure.empty() ? "" : ", failed: ", r.failure.c_str());
+            run.fits.insert(run.fits.end(), r.fits.begin(), r.fits.end());
         }
         std::printf("  inverted (%s) in %.1f s, %.0f s CPU%s%s\n", settings.model.c_str(),
                     run.seconds, run.cpu_seconds,

@@ -28,8 +28,8 @@ namespace {
 
 struct InvertArgs {
     std::string capture, out = "thread.json", sheets, loss_plot;
-    int iterations = 0;  ///< 0: the default stages
-    int refinements = inverse::InvertOptions{}.stages.back().refinements;
+    int iterations = 0;    ///< 0: the default stages
+    int refinements = -1;  ///< -1: the default stages'
     int scatterings = inverse::InvertOptions{}.vertices;
     std::string scale = "constant";
     std::uint64_t seed = 0;
@@ -39,7 +39,7 @@ struct InvertArgs {
 void run(const InvertArgs& a) {
     require(a.iterations >= 0 && a.iterations <= 100000,
             "--iterations must be in [0, 100000]", "command line");
-    require(a.refinements >= 0 && a.refinements <= 1000,
+    require(a.refinements >= -1 && a.refinements <= 1000,
             "--refinements must be in [0, 1000]", "command line");
     const inverse::Capture capture = io::read_capture_file(a.capture);
     inverse::InvertOptions options;
@@ -55,8 +55,11 @@ void run(const InvertArgs& a) {
     options.vertices = a.scatterings;
     options.scale = a.scale == "eq5" ? fiber::ScaleForm::Eq5 : fiber::ScaleForm::Constant;
     if (a.iterations > 0)
-        for (inverse::InvertStage& s : options.stages) s.iterations = a.iterations;
-    options.stages.back().refinements = a.refinements;
+        for (auto* stages : {&options.stages, &options.chiang_stages})
+            for (inverse::InvertStage& s : *stages) s.iterations = a.iterations;
+    if (a.refinements >= 0)
+        for (auto* stages : {&options.stages, &options.chiang_stages})
+            stages->back().refinements = a.refinements;
     InterruptGuard interrupt;
     options.stop = &interrupt.flag();
     options.progress = [](const inverse::InvertStep& step) {
@@ -109,11 +112,13 @@ void add_invert_command(CLI::App& app) {
     cmd->add_option("capture", a->capture, "The capture description (JSON)")->required();
     cmd->add_option("--out", a->out, "Write the loom.thread/1 result here")
         ->capture_default_str();
-    cmd->add_option("--iterations", a->iterations,
-                    "Adam iterations per coarse-to-fine stage (default: 150, 100, 30)");
+    cmd->add_option(
+        "--iterations", a->iterations,
+        "Adam iterations per coarse-to-fine stage (default: the thread 150, 100, "
+        "30; the Chiang fiber 100, 40)");
     cmd->add_option("--refinements", a->refinements,
-                    "Levenberg-Marquardt evaluations after Adam in the last stage")
-        ->capture_default_str();
+                    "Levenberg-Marquardt evaluations after Adam in the last stage "
+                    "(default: the thread 12, the Chiang fiber 8)");
     cmd->add_option("--seed", a->seed, "Seed of the replayed sampling")
         ->check(seed_value())
         ->capture_default_str();

@@ -47,7 +47,7 @@ ChiangP chiang_truth() {
 InvertOptions quick_options(ModelChoice model) {
     InvertOptions options;
     options.model = model;
-    options.stages = {{0, 8, 150, 15}};
+    options.stages = options.chiang_stages = {{0, 8, 150, 15}};
     options.vertices = 1;
     return options;
 }
@@ -80,7 +80,7 @@ TEST(InvertModels, FreeEtaInvertsTheIndex) {
     const Capture c = replayed_capture(t, 24, 3, 8);
     InvertOptions options = quick_options(ModelChoice::Chiang);
     options.free_eta = true;
-    options.stages = {{0, 8, 200, 20}};
+    options.chiang_stages = {{0, 8, 200, 20}};
     const InvertResult r = invert(c, options);
     const ChiangP& got = std::get<ChiangP>(r.best().params);
     EXPECT_EQ(r.best().uncertainty.parameters.size(), 7u);
@@ -92,7 +92,7 @@ TEST(InvertModels, HeldTiltStaysAtZero) {
     const Capture c = replayed_capture(chiang_truth(), 16, 2, 4);
     InvertOptions options = quick_options(ModelChoice::Chiang);
     options.free_tilt = false;
-    options.stages = {{0, 4, 20, 2}};
+    options.chiang_stages = {{0, 4, 20, 2}};
     const InvertResult r = invert(c, options);
     EXPECT_EQ(std::get<ChiangP>(r.best().params).alpha, 0.0);
     EXPECT_EQ(r.best().uncertainty.parameters.size(), 5u);
@@ -143,7 +143,7 @@ TEST(InvertModels, HeldOutViewsValidateTheFit) {
 TEST(InvertModels, WarnsExactlyWhenNoPhotoIsBacklit) {
     Capture c = replayed_capture(chiang_truth(), 16, 2, 2);
     InvertOptions options = quick_options(ModelChoice::Chiang);
-    options.stages = {{0, 2, 2}};
+    options.chiang_stages = {{0, 2, 2}};
     const auto warned = [&](const Capture& capture) {
         for (const std::string& w : invert(capture, options).warnings)
             if (w.find("no backlit photo") != std::string::npos) return true;

@@ -27,8 +27,7 @@ fit::NormalEquations normal_of(const std::vector<std::array<double, 2>>& a,
     return ne;
 }
 
-const std::vector<fit::ParameterSpec> k_specs = {{"a", 0, -100, 100},
-                                                 {"b", 0, -100, 100}};
+const std::vector<fit::ParameterSpec> k_specs = {{"a", 1, 0, 100}, {"b", 1, 0, 100}};
 
 // Well determined: u = x, and the standard errors those of ordinary least squares,
 // sqrt(s^2 (A^T A)^-1_ii), for the variance s^2 that makes one standard error raise the

@@ -235,6 +235,15 @@ P initial_params(const InvertOptions& options) {
         return options.initial_chiang;
 }
 
+/// The stages of model P.
+template <typename P>
+const std::vector<InvertStage>& stages_of(const InvertOptions& options) {
+    if constexpr (std::is_same_v<P, ThreadP>)
+        return options.stages;
+    else
+        return options.chiang_stages;
+}
+
 /// One model's inversion (stages, uncertainty, validation).
 template <typename P>
 ModelFit invert_model(const Capture& capture, const InvertOptions& options,
@@ -248,8 +257,9 @@ ModelFit invert_model(const Capture& capture, const InvertOptions& options,
         problem.choice = choice;
         std::vector<Target> targets;
         std::vector<double> u;
-        for (std::size_t s = 0; s < options.stages.size() && run.fit.complete; ++s) {
-            const InvertStage& stage = options.stages[s];
+        const std::vector<InvertStage>& stages = stages_of<P>(options);
+        for (std::size_t s = 0; s < stages.size() && run.fit.complete; ++s) {
+            const InvertStage& stage = stages[s];
             // Each stage's bounce directions are proposed from its starting parameters.
             targets =
                 make_targets(capture, capture.photos, fiber::make_bcsdf(run.params),
@@ -262,9 +272,9 @@ ModelFit invert_model(const Capture& capture, const InvertOptions& options,
         }
         if (!run.fit.complete) return;
         run.fit.uncertainty = uncertainty_at(problem, u);
-        const int last = int(options.stages.size()) - 1;
+        const int last = int(stages.size()) - 1;
         if (options.heldout) {
-            const InvertStage& stage = options.stages.back();
+            const InvertStage& stage = stages.back();
             const std::vector<Target> held = make_targets(
                 *options.heldout, options.heldout->photos, fiber::make_bcsdf(run.params),
                 stage.size, std::max(stage.spp, 64), options.vertices,
@@ -356,10 +366,13 @@ double capture_loss(const Capture& capture, const FiberParams& params,
 
 InvertResult invert(const Capture& capture, const InvertOptions& options) {
     require(!capture.photos.empty(), "the capture has no photos", "invert");
-    require(!options.stages.empty(), "no inversion stages", "invert");
-    for (const InvertStage& stage : options.stages)
-        require(stage.iterations >= 1 && stage.iterations <= 100000,
-                "stage iterations must be in [1, 100000]", "invert");
+    for (const std::vector<InvertStage>* stages :
+         {&options.stages, &options.chiang_stages}) {
+        require(!stages->empty(), "no inversion stages", "invert");
+        for (const InvertStage& stage : *stages)
+            require(stage.iterations >= 1 && stage.iterations <= 100000,
+                    "stage iterations must be in [1, 100000]", "invert");
+    }
     if (options.heldout)
         require(!options.heldout->photos.empty(), "the held-out capture has no photos",
                 "invert");

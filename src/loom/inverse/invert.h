@@ -84,6 +84,10 @@ struct InvertOptions {
     /// adds to the loss and blurs its minimum along the directions the photos barely
     /// determine (docs/inversion.md).
     std::vector<InvertStage> stages = {{32, 32, 150}, {64, 32, 100}, {64, 128, 30, 12}};
+    /// The Chiang fiber's: its six parameters have no valley like the thread's sigma_a
+    /// against the lambdas, and a quarter of the thread's work finds them
+    /// (bench/invert_models, docs/inversion.md).
+    std::vector<InvertStage> chiang_stages = {{32, 32, 100}, {64, 32, 40, 8}};
     /// The starting points of the two models (a bounded parameter that starts on its
     /// bound cannot leave it: its map is flat there). Their eta is the fiber's index,
     /// held fixed unless free_eta.

@@ -46,7 +46,9 @@ Uncertainty uncertainty(const fit::NormalEquations& normal,
         const fit::ParameterSpec& s = specs[std::size_t(i)];
         out.parameters.push_back(
             {s.name, x[std::size_t(i)], std::sqrt(std::max(0.0, cov_x(i, i)))});
-        scale[i] = std::max(std::abs(x[std::size_t(i)]), 0.01 * (s.hi - s.lo));
+        // A signed parameter (a tilt) is judged against a tenth of its box near 0.
+        const double floor = (s.lo < 0 && s.hi > 0 ? 0.1 : 0.01) * (s.hi - s.lo);
+        scale[i] = std::max(std::abs(x[std::size_t(i)]), floor);
     }
     const Matrix relative =
         scale.cwiseInverse().asDiagonal() * cov_x * scale.cwiseInverse().asDiagonal();
