@@ -115,7 +115,7 @@ void add_invert_command(CLI::App& app) {
     cmd->add_option(
         "--iterations", a->iterations,
         "Adam iterations per coarse-to-fine stage (default: the thread 150, 100, "
-        "30; the Chiang fiber 100, 40)");
+        "5; the Chiang fiber 100, 40)");
     cmd->add_option("--refinements", a->refinements,
                     "Levenberg-Marquardt evaluations after Adam in the last stage "
                     "(default: the thread 12, the Chiang fiber 8)");

@@ -82,8 +82,10 @@ struct InvertOptions {
     /// Coarse to fine; each stage starts from the previous one's best parameters.
     /// Many samples per rendered pixel, most in the last stage: the renders' variance
     /// adds to the loss and blurs its minimum along the directions the photos barely
-    /// determine (docs/inversion.md).
-    std::vector<InvertStage> stages = {{32, 32, 150}, {64, 32, 100}, {64, 128, 30, 12}};
+    /// determine (docs/inversion.md). The last stage's few Adam steps adapt to its new
+    /// sampling and Levenberg-Marquardt finishes (30 Adam steps there lowered the loss
+    /// less than one of its steps).
+    std::vector<InvertStage> stages = {{32, 32, 150}, {64, 32, 100}, {64, 128, 5, 12}};
     /// The Chiang fiber's: its six parameters have no valley like the thread's sigma_a
     /// against the lambdas, and a quarter of the thread's work finds them
     /// (bench/invert_models, docs/inversion.md).
@@ -108,7 +110,7 @@ struct InvertOptions {
     /// is validated on them (otherwise, with Auto, on the training photos in rotation).
     const Capture* heldout = nullptr;
     /// Levenberg-Marquardt evaluations of each rotation's refit (Auto without heldout).
-    int validation_refinements = 5;
+    int validation_refinements = 3;
     const std::atomic<bool>* stop = nullptr;  ///< keeps the best parameters so far
     std::function<void(const InvertStep&)> progress;  ///< after every evaluation
 };
