@@ -11,8 +11,9 @@
 // absorption x cuticle tilt 0, 2 and 4 degrees; (b) 2-ply threads of Chiang fibers
 // (inverse::synthetic_thread()); (c) 2-ply threads of the thread BCSDF
 // (invert_roundtrip's sets). Each is trained on the 4 photos without the backlit one
-// (`-4v`) and on the 5 with it (`-5v`); the tilt-4 fibers also by the thread model with
-// its tilt held at 0 (`thread-no-tilt`); the views not trained on are held out and passed
+// (`-4v`) and on the 5 with it (`-5v`); the tilt-4 fibers and a thread-BCSDF thread of
+// tilt 3 (the last cases) also by the thread model with its tilt held at 0
+// (`thread-no-tilt`); the views not trained on are held out and passed
 // to the inversion as its validation photos. Photos are rendered at --size (default 128)
 // pixels square and
 // --spp (default 64) samples per pixel from seed A, and again from seed B with the true
@@ -111,6 +112,15 @@ std::vector<Case> all_cases() {
         for (const auto& [name, params] : threads)
             cases.push_back({std::string("thread-") + name + views, 'c',
                              inverse::synthetic_thread(), params, backlit});
+    }
+    // Last, so that the cases above keep their seeds: a thread-BCSDF thread whose fibers
+    // have a cuticle tilt, which the thread model can represent exactly.
+    for (const bool backlit : {false, true}) {
+        ThreadParams<double, 3> tilted = threads[0].second;
+        tilted.tilt = 3;
+        cases.push_back(
+            {std::string("thread-sim3d-dyed-tilt3") + (backlit ? "-5v" : "-4v"), 'c',
+             inverse::synthetic_thread(), tilted, backlit});
     }
     return cases;
 }
@@ -491,8 +501,10 @@ int main(int argc, char** argv) {
         }
         // The thread model without its tilt, on the tilted single fibers: what the tilt
         // adds (the "with tilt beats it without").
-        if (c.group == 'a' && c.name.find("tilt4") != std::string::npos
-            && options.model == inverse::ModelChoice::Auto) {
+        const bool tilted =
+            (c.group == 'a' && c.name.find("tilt4") != std::string::npos)
+            || (c.group == 'c' && c.name.find("tilt") != std::string::npos);
+        if (tilted && options.model == inverse::ModelChoice::Auto) {
             inverse::InvertOptions untilted = options;
             untilted.model = inverse::ModelChoice::Thread;
             untilted.free_tilt = false;

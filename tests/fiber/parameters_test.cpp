@@ -61,7 +61,8 @@ void expect_names_unique(const P& params) {
 }
 
 /// Each free parameter at either end of its box, the others at \p params: the model
-/// constructs (the box lies in its valid range) and the default lies in the box.
+/// constructs, in double and in Float (the box lies in its valid range), and the
+/// default lies in the box.
 template <typename P>
 void expect_boxes_valid(const P& params) {
     P copy = params;
@@ -73,6 +74,9 @@ void expect_boxes_valid(const P& params) {
             P at_end = params;
             ASSERT_TRUE(set_param(at_end, info.name, end));
             EXPECT_NO_THROW(model_of_t<P>{at_end}) << info.name << " = " << end;
+            // At the renderer's precision too: a bound such as 0.01 is below itself
+            // once rounded to a float (an inversion that ended on one threw).
+            EXPECT_NO_THROW(make_bcsdf(at_end)) << info.name << " = " << end;
         }
     });
 }

@@ -56,8 +56,9 @@ inline constexpr double k_tolerated_loss_rise = 0.01;
 /// with a weak prior of standard deviation 2 on each u (the logit maps saturate beyond
 /// that, so a direction no photo constrains comes out with the spread of its whole box
 /// rather than an infinite one), and C_x = G C_u G^T with G = dx/du. A parameter's scale
-/// is max(|x|, 1 % of its box), or 10 % for a box around 0 (a tilt); the loose directions are the eigenvectors of C_x divided
-/// by the scales whose eigenvalues exceed k_loose_relative_error^2.
+/// is max(|x|, 1 % of its box), or 10 % for a box around 0 (a tilt); the loose
+/// directions are the eigenvectors of C_x divided by the scales whose eigenvalues exceed
+/// k_loose_relative_error^2.
 ///
 /// \param normal J^T J and the loss in the unconstrained variables (n x n)
 /// \param specs  the parameters' names and boxes
