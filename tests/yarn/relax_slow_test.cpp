@@ -1,5 +1,9 @@
 // Relaxation of the other built-in weaves (seconds each: the slow label).
 
+#include <cctype>
+#include <ostream>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include <loom/yarn/relax.h>
@@ -12,6 +16,11 @@ struct Weave {
     const char* pattern;
     int size;
 };
+
+/// How the test names print a weave (by default its bytes, a pointer among them).
+void PrintTo(const Weave& weave, std::ostream* os) {
+    *os << weave.pattern << ' ' << weave.size;
+}
 
 class RelaxWeave : public ::testing::TestWithParam<Weave> {};
 
@@ -33,7 +42,16 @@ TEST_P(RelaxWeave, EnergyDecreasesAndYarnsStayApart) {
 
 INSTANTIATE_TEST_SUITE_P(BuiltIns, RelaxWeave,
                          ::testing::Values(Weave{"twill:2/2", 8}, Weave{"twill:2/1:s", 6},
-                                           Weave{"satin:5", 5}));
+                                           Weave{"satin:5", 5}),
+                         [](const ::testing::TestParamInfo<Weave>& weave) {
+                             // A name of letters, digits and underscores that says the
+                             // weave (the default printed the struct's bytes).
+                             std::string name = weave.param.pattern;
+                             for (char& c : name)
+                                 if (!std::isalnum(static_cast<unsigned char>(c)))
+                                     c = '_';
+                             return name + "_" + std::to_string(weave.param.size);
+                         });
 
 }  // namespace
 }  // namespace loom::yarn

@@ -1,4 +1,5 @@
 add_library(loom_yarn STATIC
+    contact_grid.cpp contact_grid.h
     patch.cpp        patch.h
     patch_plies.cpp  patch_plies.h
     plies.cpp        plies.h

@@ -1,13 +1,17 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
+#include <limits>
 #include <optional>
 
 #include <fmt/format.h>
 
 #include <loom/core/error.h>
+#include <loom/core/parallel.h>
 #include <loom/math/autodiff.h>
+#include <loom/yarn/contact_grid.h>
 #include <loom/yarn/relax.h>
 
 namespace loom::yarn {
@@ -60,53 +64,6 @@ V3 minimum_image(V3 d, const Patch& p) {
     d.x() -= lx * std::round(d.x() / lx);
     d.y() -= ly * std::round(d.y() / ly);
     return d;
-}
-
-/// Every node with its yarn index, for the contact search.
-struct NodeRef {
-    int yarn;
-    int index;
-};
-
-/// Calls visit(a, b) once for every pair of nodes of different yarns whose minimum-image
-/// distance in the plane may be below \p reach: a periodic grid over the patch.
-template <typename Visit>
-void near_pairs(const Patch& p, double reach, const Visit& visit) {
-    const double lx = p.lattice_a.x(), ly = p.lattice_b.y();
-    const int nx = std::max(1, int(lx / reach)), ny = std::max(1, int(ly / reach));
-    std::vector<std::vector<NodeRef>> cells(std::size_t(nx) * ny);
-    auto cell_of = [&](const V3& q, int& cx, int& cy) {
-        double ux = q.x() / lx - std::floor(q.x() / lx),
-               uy = q.y() / ly - std::floor(q.y() / ly);
-        cx = std::min(nx - 1, int(ux * nx));
-        cy = std::min(ny - 1, int(uy * ny));
-    };
-    for (int y = 0; y < int(p.yarns.size()); ++y)
-        for (int k = 0; k < int(p.yarns[y].points.size()); ++k) {
-            int cx, cy;
-            cell_of(p.yarns[y].points[k], cx, cy);
-            cells[std::size_t(cy) * nx + cx].push_back({y, k});
-        }
-    // Neighbouring cells (wrapped); with fewer than 3 cells in a direction each distinct
-    // cell is visited once.
-    for (int cy = 0; cy < ny; ++cy)
-        for (int cx = 0; cx < nx; ++cx) {
-            const auto& here = cells[std::size_t(cy) * nx + cx];
-            std::vector<int> seen;
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    int ox = ((cx + dx) % nx + nx) % nx, oy = ((cy + dy) % ny + ny) % ny;
-                    int id = oy * nx + ox;
-                    if (std::find(seen.begin(), seen.end(), id) != seen.end()) continue;
-                    seen.push_back(id);
-                    if (id < cy * nx + cx) continue;  // each cell pair once
-                    const auto& there = cells[std::size_t(id)];
-                    for (std::size_t i = 0; i < here.size(); ++i)
-                        for (std::size_t j = (id == cy * nx + cx ? i + 1 : 0);
-                             j < there.size(); ++j)
-                            if (here[i].yarn != there[j].yarn) visit(here[i], there[j]);
-                }
-        }
 }
 
 /// Parameters (s, t) of the closest points p0 + s (p1 - p0), q0 + t (q1 - q0) of two
@@ -179,10 +136,14 @@ double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest
         const std::size_t i = off[std::size_t(yarn)] + 3 * std::size_t(((k % n) + n) % n);
         for (int c = 0; c < 3; ++c) (*grad)[i + std::size_t(c)] += g[c];
     };
-    double energy = 0;
-    for (int yi = 0; yi < int(p.yarns.size()); ++yi) {
+    // Stretching and bending touch only the yarn's own nodes (its ends close onto its own
+    // translated copy): each yarn is a unit of its own, writing its own gradient entries.
+    std::vector<double> rod(p.yarns.size(), 0.0);
+    parallel_for(p.yarns.size(), [&](std::uint64_t unit) {
+        const int yi = int(unit);
         const PatchYarn& y = p.yarns[std::size_t(yi)];
         const long n = long(y.points.size());
+        double energy = 0;
         for (long k = 0; k < n; ++k) {
             // Stretching of segment k -> k + 1.
             const double l0 = rest[std::size_t(yi)][std::size_t(k)] * params.contraction;
@@ -213,7 +174,10 @@ double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest
                 add(yi, k + 1, eb.derivatives().segment<3>(6));
             }
         }
-    }
+        rod[unit] = energy;
+    });
+    double energy = 0;
+    for (double e : rod) energy += e;
     // The mid-plane spring on each yarn's mean height.
     for (int yi = 0; yi < int(p.yarns.size()) && params.plane > 0; ++yi) {
         const PatchYarn& y = p.yarns[std::size_t(yi)];
@@ -227,37 +191,57 @@ double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest
     // centerlines come inside (1 + margin)(w_a + w_b), at the closest points (whose
     // derivative with respect to the end points is the distance gradient shared by the
     // closest-point weights), measured in the pair's contact metric (contact_scale).
+    // The grid's rows are the units; each lists its touching pairs, added in row order.
+    // Two segments within contact have first nodes within the contact distance plus
+    // both their lengths (as they are now: a segment may stretch past its rest length).
     double max_radius = 0, max_segment = 0;
-    for (std::size_t yi = 0; yi < p.yarns.size(); ++yi) {
-        max_radius = std::max(max_radius, p.yarns[yi].half_width);
-        for (double l : rest[yi]) max_segment = std::max(max_segment, l);
+    for (const PatchYarn& y : p.yarns) {
+        max_radius = std::max(max_radius, y.half_width);
+        for (long k = 0; k < long(y.points.size()); ++k)
+            max_segment = std::max(max_segment, (node(y, k + 1) - node(y, k)).norm());
     }
     const double reach = 2 * max_radius * (1 + params.contact_margin) + 2 * max_segment;
-    near_pairs(p, reach, [&](const NodeRef& a, const NodeRef& b) {
-        const PatchYarn &ya = p.yarns[std::size_t(a.yarn)],
-                        &yb = p.yarns[std::size_t(b.yarn)];
-        const V3 p0 = node(ya, a.index), p1 = node(ya, a.index + 1);
-        V3 q0 = node(yb, b.index), q1 = node(yb, b.index + 1);
-        const V3 shift = minimum_image(q0 - p0, p) - (q0 - p0);
-        q0 += shift;
-        q1 += shift;
-        const V3 metric = contact_scale(ya, yb);
-        auto [s, t] =
-            closest_parameters(metric.cwiseProduct(p0), metric.cwiseProduct(p1),
-                               metric.cwiseProduct(q0), metric.cwiseProduct(q1));
-        V3 d = metric.cwiseProduct((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t));
-        double dist = d.norm();
-        double delta =
-            (ya.half_width + yb.half_width) * (1 + params.contact_margin) - dist;
-        if (delta <= 0 || dist <= 0) return;
-        energy += params.contact * delta * delta * delta / 3;
-        // d energy / d closest point, through the metric.
-        V3 g = metric.cwiseProduct(d * (-params.contact * delta * delta / dist));
-        add(a.yarn, a.index, g * (1 - s));
-        add(a.yarn, a.index + 1, g * s);
-        add(b.yarn, b.index, -g * (1 - t));
-        add(b.yarn, b.index + 1, -g * t);
+    const ContactGrid grid(p, reach);
+    struct Touch {
+        NodeRef a, b;
+        double s, t, energy;
+        V3 g;  ///< d energy / d (closest point on a)
+    };
+    std::vector<std::vector<Touch>> touches(std::size_t(grid.rows()));
+    parallel_for(std::uint64_t(grid.rows()), [&](std::uint64_t row) {
+        grid.visit_row(int(row), [&](const NodeRef& a, const NodeRef& b) {
+            const PatchYarn &ya = p.yarns[std::size_t(a.yarn)],
+                            &yb = p.yarns[std::size_t(b.yarn)];
+            const V3 p0 = node(ya, a.index), p1 = node(ya, a.index + 1);
+            V3 q0 = node(yb, b.index), q1 = node(yb, b.index + 1);
+            const V3 shift = minimum_image(q0 - p0, p) - (q0 - p0);
+            q0 += shift;
+            q1 += shift;
+            // Most pairs of neighbouring cells are farther apart than that (the metric
+            // only lengthens distances).
+            if ((q0 - p0).squaredNorm() > reach * reach) return;
+            const V3 metric = contact_scale(ya, yb);
+            auto [s, t] =
+                closest_parameters(metric.cwiseProduct(p0), metric.cwiseProduct(p1),
+                                   metric.cwiseProduct(q0), metric.cwiseProduct(q1));
+            V3 d = metric.cwiseProduct((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t));
+            double dist = d.norm();
+            double delta =
+                (ya.half_width + yb.half_width) * (1 + params.contact_margin) - dist;
+            if (delta <= 0 || dist <= 0) return;
+            touches[row].push_back(
+                {a, b, s, t, params.contact * delta * delta * delta / 3,
+                 metric.cwiseProduct(d * (-params.contact * delta * delta / dist))});
+        });
     });
+    for (const std::vector<Touch>& row : touches)
+        for (const Touch& c : row) {
+            energy += c.energy;
+            add(c.a.yarn, c.a.index, c.g * (1 - c.s));
+            add(c.a.yarn, c.a.index + 1, c.g * c.s);
+            add(c.b.yarn, c.b.index, -c.g * (1 - c.t));
+            add(c.b.yarn, c.b.index + 1, -c.g * c.t);
+        }
     return energy;
 }
 
@@ -400,32 +384,51 @@ RelaxReport relax(Patch& p, const RelaxParams& params, const std::atomic<bool>* 
     return report;
 }
 
-double min_clearance(const Patch& p) {
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t a = 0; a < p.yarns.size(); ++a)
-        for (std::size_t b = a + 1; b < p.yarns.size(); ++b) {
-            const PatchYarn &ya = p.yarns[a], &yb = p.yarns[b];
+namespace {
+
+/// min_clearance over the pairs of segments whose first nodes lie within \p c (w_a +
+/// w_b) plus both segments' lengths: exact wherever it is below \p c.
+double clearance_below(const Patch& p, double c) {
+    double max_sum = 0, max_segment = 0;
+    for (const PatchYarn& y : p.yarns) {
+        max_sum = std::max(max_sum, 2 * y.half_width);
+        for (long k = 0; k < long(y.points.size()); ++k)
+            max_segment = std::max(max_segment, (node(y, k + 1) - node(y, k)).norm());
+    }
+    const ContactGrid grid(p, c * max_sum + 2 * max_segment);
+    std::vector<double> best(std::size_t(grid.rows()),
+                             std::numeric_limits<double>::infinity());
+    parallel_for(std::uint64_t(grid.rows()), [&](std::uint64_t row) {
+        grid.visit_row(int(row), [&](const NodeRef& a, const NodeRef& b) {
+            const PatchYarn &ya = p.yarns[std::size_t(a.yarn)],
+                            &yb = p.yarns[std::size_t(b.yarn)];
             const double sum = ya.half_width + yb.half_width;
+            const V3 p0 = node(ya, a.index), p1 = node(ya, a.index + 1);
+            const V3 q0 = node(yb, b.index), q1 = node(yb, b.index + 1);
+            // b's segment moved to its image nearest a's.
+            const V3 shift = minimum_image(q0 - p0, p) - (q0 - p0);
+            if ((p0 - q0 - shift).norm() > c * sum + (p1 - p0).norm() + (q1 - q0).norm())
+                return;
             const V3 metric = contact_scale(ya, yb);
-            for (long i = 0; i < long(ya.points.size()); ++i) {
-                V3 p0 = node(ya, i), p1 = node(ya, i + 1);
-                for (long j = 0; j < long(yb.points.size()); ++j) {
-                    V3 q0 = node(yb, j), q1 = node(yb, j + 1);
-                    // Shift yb's segment to its image nearest ya's.
-                    V3 shift = minimum_image(q0 - p0, p) - (q0 - p0);
-                    if ((p0 - q0 - shift).norm()
-                        > 4 * sum + (p1 - p0).norm() + (q1 - q0).norm())
-                        continue;
-                    best =
-                        std::min(best, segment_distance(metric.cwiseProduct(p0),
-                                                        metric.cwiseProduct(p1),
-                                                        metric.cwiseProduct(q0 + shift),
-                                                        metric.cwiseProduct(q1 + shift))
-                                           / sum);
-                }
-            }
-        }
-    return best;
+            best[row] =
+                std::min(best[row], segment_distance(metric.cwiseProduct(p0),
+                                                     metric.cwiseProduct(p1),
+                                                     metric.cwiseProduct(q0 + shift),
+                                                     metric.cwiseProduct(q1 + shift))
+                                        / sum);
+        });
+    });
+    return *std::min_element(best.begin(), best.end());
+}
+
+}  // namespace
+
+double min_clearance(const Patch& p) {
+    if (p.yarns.size() < 2) return std::numeric_limits<double>::infinity();
+    // A relaxed patch's yarns touch: the pairs near contact decide, and only when none
+    // comes within 1.5 the farther ones are searched (up to 4, as far as it looks).
+    const double near = clearance_below(p, 1.5);
+    return near < 1.5 ? near : clearance_below(p, 4);
 }
 
 }  // namespace loom::yarn
