@@ -12,6 +12,7 @@
 #include <loom/core/atomic_file.h>
 #include <loom/core/error.h>
 #include <loom/core/interrupt.h>
+#include <loom/core/timer.h>
 #include <loom/io/formats/patch_export.h>
 #include <loom/io/formats/wif_file.h>
 #include <loom/io/schemas/patch_json.h>
@@ -53,11 +54,22 @@ void run(WeaveArgs& a) {
     const yarn::WeaveDraft full = load_draft(a.pattern);
     const yarn::Weave woven = [&] {
         InterruptGuard interrupt;
+        // A long relaxation says where it is every two seconds.
+        const Timer timer;
+        double last = 0;
+        const auto progress = [&](const yarn::RelaxStep& step) {
+            if (timer.seconds() - last < 2) return;
+            last = timer.seconds();
+            spdlog::info(
+                "relax: iteration {}, energy {:.6g}, largest force {:.3g} ({:.0f} s)",
+                step.iteration, step.energy, step.residual, last);
+        };
         return yarn::weave(full, {.layout = a.layout,
                                   .relax = a.relax,
                                   .plies = a.plies,
                                   .relax_patch = !a.no_relax,
-                                  .stop = &interrupt.flag()});
+                                  .stop = &interrupt.flag(),
+                                  .progress = progress});
     }();
     const yarn::Repeat& repeat = woven.repeat;
     const yarn::WeaveDraft& draft = woven.draft;
@@ -88,7 +100,8 @@ void run(WeaveArgs& a) {
             "{} iterations{}",
             woven.relax_seconds, report.initial_energy, report.energy, report.residual,
             report.iterations, report.converged ? "" : " (not converged)");
-    if (!woven.complete) throw Interrupted{};
+    if (!woven.complete)
+        spdlog::warn("interrupted: writing the patch as relaxed so far (not converged)");
     const double clearance = yarn::min_clearance(patch);
     if (clearance < 0.99)
         spdlog::warn("yarn centerlines come within {:.3f} of their half-width sums",
@@ -129,6 +142,7 @@ void run(WeaveArgs& a) {
             "patch.py",
             fmt::format("views {} {}", shell_quote(a.plot), shell_quote(json.path())),
             a.plot);
+    if (!woven.complete) throw Interrupted{};
 }
 
 }  // namespace

@@ -257,6 +257,38 @@ TEST(Cli, Sim2dCtrlCWritesWhatFinishedAndExits130) {
     std::filesystem::remove(path);
 }
 
+// A relaxation far too long to finish (128 yarns, 65,536 nodes), interrupted after three
+// seconds: it said where it was every two seconds, wrote the patch relaxed so far with
+// its plies, marked not converged, and exits 130.
+TEST(Cli, WeaveCtrlCWritesThePatchSoFarAndExits130) {
+    const auto base = std::filesystem::temp_directory_path()
+                      / ("loom_cli_weave_int_" + std::to_string(::getpid()));
+    const std::string out = base.string() + ".json", log = base.string() + ".log";
+    const std::string cmd = "sh -c '" + std::string(LOOM_EXE)
+                            + " weave --pattern satin:8 --ends 64 --picks 64 --out " + out
+                            + " 2> " + log
+                            + " & p=$!; sleep 3; kill -INT $p; wait $p; echo $?'";
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    char buf[64] = {};
+    std::size_t n = std::fread(buf, 1, sizeof buf - 1, pipe);
+    ::pclose(pipe);
+    EXPECT_EQ(std::string(buf, n), "130\n");
+    std::ifstream in(out);
+    ASSERT_TRUE(in) << "no patch written";
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["relaxation"]["converged"], false);
+    EXPECT_GT(j["relaxation"]["iterations"].get<int>(), 0);
+    EXPECT_LT(j["relaxation"]["energy"].get<double>(),
+              j["relaxation"]["initial_energy"].get<double>());
+    EXPECT_EQ(j["yarns"].size(), 128u);
+    std::stringstream text;
+    text << std::ifstream(log).rdbuf();
+    EXPECT_NE(text.str().find("relax: iteration"), std::string::npos) << text.str();
+    EXPECT_NE(text.str().find("interrupted"), std::string::npos) << text.str();
+    std::filesystem::remove(out);
+    std::filesystem::remove(log);
+}
+
 TEST(Cli, OutWritesTheJsonFile) {
     auto path = std::filesystem::temp_directory_path()
                 / ("loom_cli_out_" + std::to_string(::getpid()) + ".json");

@@ -98,15 +98,46 @@ TEST(Weave, CropsToTheMinimalRepeatAndTiles) {
     EXPECT_EQ(big.plies.size(), big.patch.yarns.size());
 }
 
-// A stop set before the relaxation leaves the patch unrelaxed and without plies.
+// A stop set before the relaxation leaves the patch unrelaxed, plied as it is, and
+// marked incomplete and not converged.
 TEST(Weave, StopsDuringTheRelaxation) {
     const std::atomic<bool> stop{true};
     WeaveOptions options;
     options.stop = &stop;
     const Weave w = weave(builtin_draft("plain"), options);
     EXPECT_FALSE(w.complete);
-    EXPECT_TRUE(w.plies.empty());
+    EXPECT_EQ(w.plies.size(), w.patch.yarns.size());
     EXPECT_FALSE(w.relax.converged);
+    EXPECT_EQ(w.relax.iterations, 0);
+}
+
+// A stop set during the relaxation (here by its progress callback, after 5 steps) keeps
+// the patch at the energy of its last accepted step; every step is reported, its energy
+// never above the one before.
+TEST(Weave, StopKeepsTheBestPatchSoFar) {
+    std::atomic<bool> stop{false};
+    std::vector<RelaxStep> steps;
+    WeaveOptions options;
+    options.layout.ends = options.layout.picks = 6;
+    options.stop = &stop;
+    options.progress = [&](const RelaxStep& s) {
+        steps.push_back(s);
+        if (steps.size() == 5) stop = true;
+    };
+    const Weave w = weave(builtin_draft("twill:2/1"), options);
+    EXPECT_FALSE(w.complete);
+    EXPECT_FALSE(w.relax.converged);
+    ASSERT_EQ(steps.size(), 5u);
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+        EXPECT_EQ(steps[i].iteration, int(i) + 1);
+        if (i > 0) {
+            EXPECT_LE(steps[i].energy, steps[i - 1].energy);
+        }
+    }
+    EXPECT_EQ(w.relax.energy, steps.back().energy);
+    const auto rest = segment_lengths(initial_patch(w.draft, options.layout));
+    EXPECT_DOUBLE_EQ(patch_energy(w.patch, rest, options.relax, nullptr), w.relax.energy);
+    EXPECT_EQ(w.plies.size(), w.patch.yarns.size());
 }
 
 }  // namespace

@@ -245,7 +245,8 @@ double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest
     return energy;
 }
 
-RelaxReport relax(Patch& p, const RelaxParams& params, const std::atomic<bool>* stop) {
+RelaxReport relax(Patch& p, const RelaxParams& params, const std::atomic<bool>* stop,
+                  const std::function<void(const RelaxStep&)>& progress) {
     params.validate();
     const std::vector<std::vector<double>> rest = segment_lengths(p);
     const std::vector<std::size_t> off = offsets(p);
@@ -376,6 +377,7 @@ RelaxReport relax(Patch& p, const RelaxParams& params, const std::atomic<bool>* 
             continue;
         }
         report.energies.push_back(e);
+        if (progress) progress({it + 1, e, g.lpNorm<Eigen::Infinity>()});
     }
     report.energy = e;
     report.residual = g.lpNorm<Eigen::Infinity>();

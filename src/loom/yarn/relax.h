@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <vector>
 
 #include <loom/yarn/patch.h>
@@ -52,12 +53,21 @@ double patch_energy(const Patch& patch, const std::vector<std::vector<double>>& 
 /// The segment lengths of every yarn (the last segment closes onto the translated copy).
 std::vector<std::vector<double>> segment_lengths(const Patch& patch);
 
+/// One accepted step of relax(), for progress reports.
+struct RelaxStep {
+    int iteration = 0;
+    double energy = 0;
+    double residual = 0;  ///< largest force component
+};
+
 /// \brief Relaxes \p patch to equilibrium with L-BFGS (two-loop recursion, strong Wolfe
 /// line search; the energy decreases at every accepted step), rest lengths from the
 /// patch as given. The lattice is kept, so the result tiles. Stops early when \p stop is
-/// set. Throws Error for invalid parameters.
+/// set, leaving \p patch at its lowest energy so far (the report not converged); calls
+/// \p progress after every accepted step. Throws Error for invalid parameters.
 RelaxReport relax(Patch& patch, const RelaxParams& params,
-                  const std::atomic<bool>* stop = nullptr);
+                  const std::atomic<bool>* stop = nullptr,
+                  const std::function<void(const RelaxStep&)>& progress = {});
 
 /// The smallest distance between the centerline polylines of two different yarns (over
 /// the periodic images, in the contact metric of RelaxParams::contact), divided by the

@@ -10,12 +10,11 @@ Weave weave(const WeaveDraft& draft, const WeaveOptions& options) {
     w.patch = initial_patch(w.draft, options.layout);
     if (options.relax_patch) {
         const Timer timer;
-        w.relax = relax(w.patch, options.relax, options.stop);
+        w.relax = relax(w.patch, options.relax, options.stop, options.progress);
         w.relax_seconds = timer.seconds();
-        if (options.stop && options.stop->load()) return w;
     }
     w.plies = ply_patch(w.patch, options.plies);
-    w.complete = true;
+    w.complete = !(options.stop && options.stop->load());
     return w;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <vector>
 
 #include <loom/yarn/patch.h>
@@ -18,6 +19,8 @@ struct WeaveOptions {
     bool relax_patch = true;  ///< false: keep the initial parametric yarns
     /// Set from another thread to end the relaxation early (weave() is then incomplete).
     const std::atomic<bool>* stop = nullptr;
+    /// Called after every accepted step of the relaxation.
+    std::function<void(const RelaxStep&)> progress;
 };
 
 /// What weave() made, step by step.
@@ -27,7 +30,7 @@ struct Weave {
     Patch patch;       ///< the relaxed (or initial) periodic patch
     RelaxReport relax;
     double relax_seconds = 0;
-    std::vector<PliedYarn> plies;  ///< per yarn of the patch; empty if not complete
+    std::vector<PliedYarn> plies;  ///< per yarn of the patch
     bool complete = false;         ///< false: stopped during the relaxation
 };
 
@@ -35,8 +38,8 @@ struct Weave {
 /// minimal repeat, the initial patch of that repeat (tiled to the layout's size),
 /// relaxed to equilibrium unless options.relax_patch is false, and its yarns split into
 /// twisted plies. Throws Error for a layout, relaxation or ply setting out of range. If
-/// options.stop is set during the relaxation, returns the patch so far without plies
-/// (complete false).
+/// options.stop is set during the relaxation, the patch is the relaxation's best so far,
+/// plied as it is (complete false, the report not converged).
 Weave weave(const WeaveDraft& draft, const WeaveOptions& options);
 
 }  // namespace loom::yarn
