@@ -72,7 +72,9 @@ RelaxReport relax(Patch& patch, const RelaxParams& params,
 /// The smallest distance between the centerline polylines of two different yarns (over
 /// the periodic images, in the contact metric of RelaxParams::contact), divided by the
 /// sum of their half-widths: >= 1 without interpenetration (for round yarns, the
-/// distance over the sum of the radii).
+/// distance over the sum of the radii). Segments whose first nodes lie farther apart
+/// than 4 half-width sums plus their lengths are not searched (infinity when no pair is
+/// nearer); through a periodic grid, in time linear in the number of nodes.
 double min_clearance(const Patch& patch);
 
 }  // namespace loom::yarn
