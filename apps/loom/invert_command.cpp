@@ -54,12 +54,11 @@ void run(const InvertArgs& a) {
     options.seed = a.seed;
     options.vertices = a.scatterings;
     options.scale = a.scale == "eq5" ? fiber::ScaleForm::Eq5 : fiber::ScaleForm::Constant;
-    if (a.iterations > 0)
-        for (auto* stages : {&options.stages, &options.chiang_stages})
+    for (auto* stages : {&options.stages, &options.chiang_stages}) {
+        if (a.iterations > 0)
             for (inverse::InvertStage& s : *stages) s.iterations = a.iterations;
-    if (a.refinements >= 0)
-        for (auto* stages : {&options.stages, &options.chiang_stages})
-            stages->back().refinements = a.refinements;
+        if (a.refinements >= 0) stages->back().refinements = a.refinements;
+    }
     InterruptGuard interrupt;
     options.stop = &interrupt.flag();
     options.progress = [](const inverse::InvertStep& step) {

@@ -235,19 +235,32 @@ TEST(Cli, WeaveBadInputGivesOneLineAndExitCode2) {
     std::filesystem::remove(wif);
 }
 
+namespace {
+
+/// Runs `loom ARGS` (shell redirections allowed), sends it Ctrl-C (SIGINT) after
+/// \p seconds, and returns its exit status.
+int exit_status_after_ctrl_c(const std::string& args, int seconds) {
+    const std::string cmd = "sh -c '" + std::string(LOOM_EXE) + " " + args
+                            + " & p=$!; sleep " + std::to_string(seconds)
+                            + "; kill -INT $p; wait $p; echo $?'";
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    char buf[64] = {};
+    const std::size_t n = std::fread(buf, 1, sizeof buf - 1, pipe);
+    ::pclose(pipe);
+    return std::atoi(std::string(buf, n).c_str());
+}
+
+}  // namespace
+
 TEST(Cli, Sim2dCtrlCWritesWhatFinishedAndExits130) {
     auto path = std::filesystem::temp_directory_path()
                 / ("loom_cli_int_" + std::to_string(::getpid()) + ".json");
     // A run far too long to finish, interrupted after two seconds.
-    std::string cmd =
-        "sh -c '" + std::string(LOOM_EXE)
-        + " sim2d --fibers random --fiber-radius 0.5 --configs 500 -q --out "
-        + path.string() + " & p=$!; sleep 2; kill -INT $p; wait $p; echo $?'";
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    char buf[64] = {};
-    std::size_t n = std::fread(buf, 1, sizeof buf - 1, pipe);
-    ::pclose(pipe);
-    EXPECT_EQ(std::string(buf, n), "130\n");
+    EXPECT_EQ(exit_status_after_ctrl_c(
+                  "sim2d --fibers random --fiber-radius 0.5 --configs 500 -q --out "
+                      + path.string(),
+                  2),
+              130);
     std::ifstream in(path);
     ASSERT_TRUE(in) << "no output written";
     auto j = nlohmann::json::parse(in);
@@ -264,15 +277,11 @@ TEST(Cli, WeaveCtrlCWritesThePatchSoFarAndExits130) {
     const auto base = std::filesystem::temp_directory_path()
                       / ("loom_cli_weave_int_" + std::to_string(::getpid()));
     const std::string out = base.string() + ".json", log = base.string() + ".log";
-    const std::string cmd = "sh -c '" + std::string(LOOM_EXE)
-                            + " weave --pattern satin:8 --ends 64 --picks 64 --out " + out
-                            + " 2> " + log
-                            + " & p=$!; sleep 3; kill -INT $p; wait $p; echo $?'";
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    char buf[64] = {};
-    std::size_t n = std::fread(buf, 1, sizeof buf - 1, pipe);
-    ::pclose(pipe);
-    EXPECT_EQ(std::string(buf, n), "130\n");
+    EXPECT_EQ(
+        exit_status_after_ctrl_c(
+            "weave --pattern satin:8 --ends 64 --picks 64 --out " + out + " 2> " + log,
+            3),
+        130);
     std::ifstream in(out);
     ASSERT_TRUE(in) << "no patch written";
     const auto j = nlohmann::json::parse(in);

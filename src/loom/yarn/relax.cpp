@@ -91,6 +91,15 @@ double segment_distance(const V3& p0, const V3& p1, const V3& q0, const V3& q1) 
     return ((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t)).norm();
 }
 
+/// The longest segment of any yarn, as the patch is now.
+double longest_segment(const Patch& p) {
+    double longest = 0;
+    for (const PatchYarn& y : p.yarns)
+        for (long k = 0; k < long(y.points.size()); ++k)
+            longest = std::max(longest, (node(y, k + 1) - node(y, k)).norm());
+    return longest;
+}
+
 }  // namespace
 
 void RelaxParams::validate() const {
@@ -194,13 +203,10 @@ double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest
     // The grid's rows are the units; each lists its touching pairs, added in row order.
     // Two segments within contact have first nodes within the contact distance plus
     // both their lengths (as they are now: a segment may stretch past its rest length).
-    double max_radius = 0, max_segment = 0;
-    for (const PatchYarn& y : p.yarns) {
-        max_radius = std::max(max_radius, y.half_width);
-        for (long k = 0; k < long(y.points.size()); ++k)
-            max_segment = std::max(max_segment, (node(y, k + 1) - node(y, k)).norm());
-    }
-    const double reach = 2 * max_radius * (1 + params.contact_margin) + 2 * max_segment;
+    double max_radius = 0;
+    for (const PatchYarn& y : p.yarns) max_radius = std::max(max_radius, y.half_width);
+    const double reach =
+        2 * max_radius * (1 + params.contact_margin) + 2 * longest_segment(p);
     const ContactGrid grid(p, reach);
     struct Touch {
         NodeRef a, b;
@@ -391,13 +397,9 @@ namespace {
 /// min_clearance over the pairs of segments whose first nodes lie within \p c (w_a +
 /// w_b) plus both segments' lengths: exact wherever it is below \p c.
 double clearance_below(const Patch& p, double c) {
-    double max_sum = 0, max_segment = 0;
-    for (const PatchYarn& y : p.yarns) {
-        max_sum = std::max(max_sum, 2 * y.half_width);
-        for (long k = 0; k < long(y.points.size()); ++k)
-            max_segment = std::max(max_segment, (node(y, k + 1) - node(y, k)).norm());
-    }
-    const ContactGrid grid(p, c * max_sum + 2 * max_segment);
+    double max_sum = 0;
+    for (const PatchYarn& y : p.yarns) max_sum = std::max(max_sum, 2 * y.half_width);
+    const ContactGrid grid(p, c * max_sum + 2 * longest_segment(p));
     std::vector<double> best(std::size_t(grid.rows()),
                              std::numeric_limits<double>::infinity());
     parallel_for(std::uint64_t(grid.rows()), [&](std::uint64_t row) {
