@@ -28,7 +28,7 @@ namespace loom::app {
 namespace {
 
 struct WeaveArgs {
-    std::string pattern, out, curves, obj, plot;
+    std::string pattern, out, curves, obj, plot, solver = "gauss-newton";
     yarn::PatchLayout layout;
     yarn::RelaxParams relax;
     yarn::PlyLayout plies;
@@ -49,6 +49,8 @@ void run(WeaveArgs& a) {
     for (const std::string& file : {a.out, a.curves, a.obj})
         if (!file.empty()) check_output_file(file);
     if (!a.plot.empty()) check_plot_file(a.plot);
+    a.relax.solver = a.solver == "lbfgs" ? yarn::RelaxParams::Solver::Lbfgs
+                                         : yarn::RelaxParams::Solver::GaussNewton;
     a.relax.validate();
     a.plies.validate();
     const yarn::WeaveDraft full = load_draft(a.pattern);
@@ -78,21 +80,29 @@ void run(WeaveArgs& a) {
     spdlog::info("{}: {} ends x {} picks, minimal repeat {} x {}{}", full.name, full.ends,
                  full.picks, repeat.ends, repeat.picks,
                  repeat.whole ? "" : " (the draft is not a whole number of repeats)");
-    // Yarns interlace only if the spacing is at least sqrt(3) times the thickness (for
-    // elliptical yarns too: in the contact metric they are round).
-    double worst_cover = 0;
-    for (int i = 0; i < draft.ends; ++i)
-        worst_cover =
-            std::max(worst_cover, draft.warp_thickness[i] / draft.warp_spacing[i]);
-    for (int j = 0; j < draft.picks; ++j)
-        worst_cover =
-            std::max(worst_cover, draft.weft_thickness[j] / draft.weft_spacing[j]);
-    if (worst_cover > 1 / std::sqrt(3.0))
+    // Flattened yarns interlace down to a tenth of round (section_room); where they would
+    // have to be flatter, the relaxed cloth comes out thicker than the draft says.
+    const yarn::PatchYarn& warp = patch.yarns.front();
+    const yarn::PatchYarn& weft = patch.yarns.back();
+    spdlog::info(
+        "yarn sections (half-width x half-height): warp {:.3g} x {:.3g} mm, weft "
+        "{:.3g} x {:.3g} mm",
+        warp.half_width, warp.half_height, weft.half_width, weft.half_height);
+    const yarn::SectionRoom room = yarn::section_room(draft);
+    double flattest = 1;
+    bool too_thick = false;
+    for (const yarn::PatchYarn& y : patch.yarns) {
+        flattest = std::min(flattest, y.half_height / y.half_width);
+        too_thick = too_thick || y.half_height > (y.warp ? room.warp : room.weft) * 1.001;
+    }
+    if (too_thick)
         spdlog::warn(
-            "threads up to {:.2f} times as thick as their spacing: yarns "
-            "interlace only below {:.2f}, so the relaxed cloth will be thicker than "
-            "the draft's",
-            worst_cover, 1 / std::sqrt(3.0));
+            "the threads are too thick for their spacing to interlace at "
+            "height {:.2f} x width: the relaxed cloth will be thicker than the "
+            "draft's{}",
+            flattest,
+            a.layout.flatness > 0 ? " (the default --flatness 0 flattens them to fit)"
+                                  : "");
     spdlog::debug("drawdown (top pick first):\n{}", yarn::drawdown_text(draft));
     if (!a.no_relax)
         spdlog::info(
@@ -128,6 +138,7 @@ void run(WeaveArgs& a) {
         {"contact", a.relax.contact},
         {"contraction", a.relax.contraction},
         {"plane", a.relax.plane},
+        {"solver", a.solver},
         {"relaxed", !a.no_relax},
         {"min_clearance", clearance},
         {"plies", a.plies.count},
@@ -172,7 +183,8 @@ void add_weave_command(CLI::App& app) {
         ->check(finite_number())
         ->capture_default_str();
     cmd->add_option("--flatness", a->layout.flatness,
-                    "Yarn height / width, in [0.1, 1] (1: round yarns)")
+                    "Yarn height / width, in [0.1, 1] (1: round yarns; 0: as round as "
+                    "the draft leaves room for)")
         ->check(finite_number())
         ->capture_default_str();
     cmd->add_option("--stretch", a->relax.stretch, "Stretching stiffness k_s")
@@ -188,7 +200,11 @@ void add_weave_command(CLI::App& app) {
                     "Rest length over initial length: the weaving tension")
         ->check(finite_number())
         ->capture_default_str();
-    cmd->add_option("--iterations", a->relax.max_iterations, "Most L-BFGS iterations")
+    cmd->add_option("--solver", a->solver,
+                    "gauss-newton (second order) or lbfgs (first order)")
+        ->check(CLI::IsMember({"gauss-newton", "lbfgs"}))
+        ->capture_default_str();
+    cmd->add_option("--iterations", a->relax.max_iterations, "Most solver iterations")
         ->check(integer_in(1, k_int_max))
         ->capture_default_str();
     cmd->add_flag("--no-relax", a->no_relax, "Keep the initial parametric yarns");

@@ -107,7 +107,8 @@ double segment_distance(const V3& p0, const V3& p1, const V3& q0, const V3& q1) 
     return best;
 }
 
-// min_clearance is the smallest distance, in the contact metric over the half-width sum,
+// min_clearance is the smallest distance, in the contact metric over the half-width sum
+// (for crossing yarns each axis scaled by its own half-axis sum),
 // between any two segments of different yarns, images in the eight neighbouring tiles
 // included: round and flattened yarns.
 TEST(ContactGrid, ClearanceIsTheMinimumOverAllSegmentsAndImages) {
@@ -128,7 +129,15 @@ TEST(ContactGrid, ClearanceIsTheMinimumOverAllSegmentsAndImages) {
                 for (std::size_t b = a + 1; b < p.yarns.size(); ++b) {
                     const PatchYarn &ya = p.yarns[a], &yb = p.yarns[b];
                     const double sum = ya.half_width + yb.half_width;
-                    const V3 m(1, 1, sum / (ya.half_height + yb.half_height));
+                    // The contact metric: for a warp and a weft, across each one its
+                    // half-width plus the other's half-height.
+                    const PatchYarn& warp = ya.warp ? ya : yb;
+                    const PatchYarn& weft = ya.warp ? yb : ya;
+                    const V3 m = ya.warp == yb.warp
+                                     ? V3(1, 1, sum / (ya.half_height + yb.half_height))
+                                     : V3(sum / (warp.half_width + weft.half_height),
+                                          sum / (weft.half_width + warp.half_height),
+                                          sum / (ya.half_height + yb.half_height));
                     auto at = [](const PatchYarn& y, std::size_t k) {
                         return k < y.points.size() ? y.points[k] : y.points[0] + y.period;
                     };

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -6,6 +8,26 @@
 #include <loom/yarn/patch.h>
 
 namespace loom::yarn {
+
+SectionRoom section_room(const WeaveDraft& draft) {
+    draft.validate();
+    // Threads i and i + 1 of one family (cyclically: the draft tiles), whose centres lie
+    // half their two spacings apart.
+    auto room = [](const std::vector<double>& spacing,
+                   const std::vector<double>& thickness) {
+        double least = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < spacing.size(); ++i) {
+            const std::size_t j = (i + 1) % spacing.size();
+            const double centres = 0.5 * (spacing[i] + spacing[j]);
+            const double half_width = 0.25 * (thickness[i] + thickness[j]);
+            least = std::min(least, centres / std::sqrt(3.0) - half_width);
+        }
+        return least;
+    };
+    // A warp passes between neighbouring picks, a weft between neighbouring ends.
+    return {room(draft.weft_spacing, draft.weft_thickness),
+            room(draft.warp_spacing, draft.warp_thickness)};
+}
 
 Patch initial_patch(const WeaveDraft& draft, const PatchLayout& layout) {
     draft.validate();
@@ -20,8 +42,10 @@ Patch initial_patch(const WeaveDraft& draft, const PatchLayout& layout) {
     require(std::isfinite(layout.crimp) && layout.crimp >= 0 && layout.crimp <= 4,
             "crimp must be in [0, 4]", "weave");
     require(
-        std::isfinite(layout.flatness) && layout.flatness >= 0.1 && layout.flatness <= 1,
-        "yarn flatness (height / width) must be in [0.1, 1]", "weave");
+        std::isfinite(layout.flatness)
+            && (layout.flatness == 0 || (layout.flatness >= 0.1 && layout.flatness <= 1)),
+        "yarn flatness (height / width) must be in [0.1, 1], or 0 to fit the draft",
+        "weave");
 
     // A patch tiles only if it holds whole repeats of the draft in both directions.
     require(
@@ -50,10 +74,20 @@ Patch initial_patch(const WeaveDraft& draft, const PatchLayout& layout) {
     p.lattice_a = Eigen::Vector3d(centre_x[ends], 0, 0);
     p.lattice_b = Eigen::Vector3d(0, centre_y[picks], 0);
     const int m = layout.nodes_per_crossing;
+    const SectionRoom room = section_room(draft);
+    auto half_height = [&](bool warp, double half_width) {
+        if (layout.flatness > 0) return layout.flatness * half_width;
+        return std::clamp(warp ? room.warp : room.weft, 0.1 * half_width, half_width);
+    };
+    auto warp_half_height = [&](int i) {
+        return half_height(true, 0.5 * draft.warp_thickness[end(i)]);
+    };
+    auto weft_half_height = [&](int j) {
+        return half_height(false, 0.5 * draft.weft_thickness[pick(j)]);
+    };
     // Height of the warp (or weft) at the crossing of end i and pick j.
     auto height = [&](int i, int j, bool warp) {
-        double r = 0.5 * layout.flatness
-                   * (draft.warp_thickness[end(i)] + draft.weft_thickness[pick(j)]) / 2;
+        const double r = 0.5 * (warp_half_height(i) + weft_half_height(j));
         bool up = draft.over(end(i), pick(j)) == warp;
         return (up ? 1.0 : -1.0) * layout.crimp * r;
     };
@@ -68,8 +102,9 @@ Patch initial_patch(const WeaveDraft& draft, const PatchLayout& layout) {
         yarn.color = warp ? draft.warp_colors[end(t)] : draft.weft_colors[pick(t)];
         yarn.half_width =
             0.5 * (warp ? draft.warp_thickness[end(t)] : draft.weft_thickness[pick(t)]);
-        yarn.half_height = layout.flatness * yarn.half_width;
+        yarn.half_height = warp ? warp_half_height(t) : weft_half_height(t);
         yarn.period = warp ? p.lattice_b : p.lattice_a;
+        yarn.lane = at;
         for (int c = 0; c < n; ++c) {
             const double h0 = warp ? height(t, c, true) : height(c, t, false);
             const double h1 =

@@ -12,33 +12,21 @@
 #include <loom/core/parallel.h>
 #include <loom/math/autodiff.h>
 #include <loom/yarn/contact_grid.h>
+#include <loom/yarn/gauss_newton.h>
 #include <loom/yarn/relax.h>
+#include <loom/yarn/relax_terms.h>
 
 namespace loom::yarn {
+
+using detail::closest_parameters;
+using detail::contact_scale;
+using detail::minimum_image;
+using detail::node;
+using detail::offsets;
 
 namespace {
 
 using V3 = Eigen::Vector3d;
-
-/// Node k of yarn y, or its neighbour beyond either end (the translated copy).
-V3 node(const PatchYarn& y, long k) {
-    const long n = long(y.points.size());
-    if (k < 0) return y.points[std::size_t(k + n)] - y.period;
-    if (k >= n) return y.points[std::size_t(k - n)] + y.period;
-    return y.points[std::size_t(k)];
-}
-
-/// Offset into the flat variable vector of every yarn's first node.
-std::vector<std::size_t> offsets(const Patch& p) {
-    std::vector<std::size_t> o;
-    std::size_t n = 0;
-    for (const PatchYarn& y : p.yarns) {
-        o.push_back(n);
-        n += 3 * y.points.size();
-    }
-    o.push_back(n);
-    return o;
-}
 
 /// Discrete-rod bending energy k |kappa b|^2 / l_bar at a node, on any scalar.
 template <typename T>
@@ -50,26 +38,10 @@ T bending(const Eigen::Matrix<T, 3, 1>& a, const Eigen::Matrix<T, 3, 1>& b,
     return T(k / l_bar) * kb.squaredNorm();
 }
 
-/// The minimum-image difference a - b in the patch's (axis-aligned) lattice.
-/// \brief The contact metric of two yarns with elliptical cross-sections: z stretched by
-/// (w_a + w_b) / (h_a + h_b), in which the two ellipses' sum is a circle of radius
-/// w_a + w_b. Exact for yarns lying in the cloth plane, both for a crossing (the vertical
-/// gap must be h_a + h_b) and for neighbours side by side (w_a + w_b); 1 for round yarns.
-V3 contact_scale(const PatchYarn& a, const PatchYarn& b) {
-    return {1, 1, (a.half_width + b.half_width) / (a.half_height + b.half_height)};
-}
+}  // namespace
 
-V3 minimum_image(V3 d, const Patch& p) {
-    const double lx = p.lattice_a.x(), ly = p.lattice_b.y();
-    d.x() -= lx * std::round(d.x() / lx);
-    d.y() -= ly * std::round(d.y() / ly);
-    return d;
-}
-
-/// Parameters (s, t) of the closest points p0 + s (p1 - p0), q0 + t (q1 - q0) of two
-/// segments (clamped, after Lumelsky 1985).
-std::pair<double, double> closest_parameters(const V3& p0, const V3& p1, const V3& q0,
-                                             const V3& q1) {
+std::pair<double, double> detail::closest_parameters(const V3& p0, const V3& p1,
+                                                     const V3& q0, const V3& q1) {
     V3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
     double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
     double s = 0, t = 0;
@@ -85,6 +57,8 @@ std::pair<double, double> closest_parameters(const V3& p0, const V3& p1, const V
     }
     return {s, t};
 }
+
+namespace {
 
 double segment_distance(const V3& p0, const V3& p1, const V3& q0, const V3& q1) {
     auto [s, t] = closest_parameters(p0, p1, q0, q1);
@@ -135,8 +109,25 @@ std::vector<std::vector<double>> segment_lengths(const Patch& p) {
     return out;
 }
 
+std::vector<std::size_t> detail::offsets(const Patch& p) {
+    std::vector<std::size_t> o;
+    std::size_t n = 0;
+    for (const PatchYarn& y : p.yarns) {
+        o.push_back(n);
+        n += 3 * y.points.size();
+    }
+    o.push_back(n);
+    return o;
+}
+
 double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest,
                     const RelaxParams& params, std::vector<double>* grad) {
+    return detail::patch_energy(p, rest, params, grad, nullptr);
+}
+
+double detail::patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest,
+                            const RelaxParams& params, std::vector<double>* grad,
+                            std::vector<Touch>* listed) {
     const std::vector<std::size_t> off = offsets(p);
     if (grad) grad->assign(off.back(), 0.0);
     auto add = [&](int yarn, long k, const V3& g) {
@@ -193,8 +184,17 @@ double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest
         double mean = 0;
         for (const V3& q : y.points) mean += q.z() / double(y.points.size());
         energy += params.plane * double(y.points.size()) * mean * mean;
-        for (long k = 0; k < long(y.points.size()); ++k)
-            add(yi, k, V3(0, 0, 2 * params.plane * mean));
+        // And on its mean position across (x of a warp, y of a weft), if it has a lane.
+        const int c = y.warp ? 0 : 1;
+        double off_lane = 0;
+        if (std::isfinite(y.lane)) {
+            for (const V3& q : y.points) off_lane += q[c] / double(y.points.size());
+            off_lane -= y.lane;
+            energy += params.plane * double(y.points.size()) * off_lane * off_lane;
+        }
+        V3 g(0, 0, 2 * params.plane * mean);
+        g[c] = 2 * params.plane * off_lane;
+        for (long k = 0; k < long(y.points.size()); ++k) add(yi, k, g);
     }
     // Contact between segments of different yarns: a cubic penalty on how far their
     // centerlines come inside (1 + margin)(w_a + w_b), at the closest points (whose
@@ -208,11 +208,6 @@ double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest
     const double reach =
         2 * max_radius * (1 + params.contact_margin) + 2 * longest_segment(p);
     const ContactGrid grid(p, reach);
-    struct Touch {
-        NodeRef a, b;
-        double s, t, energy;
-        V3 g;  ///< d energy / d (closest point on a)
-    };
     std::vector<std::vector<Touch>> touches(std::size_t(grid.rows()));
     parallel_for(std::uint64_t(grid.rows()), [&](std::uint64_t row) {
         grid.visit_row(int(row), [&](const NodeRef& a, const NodeRef& b) {
@@ -227,48 +222,73 @@ double patch_energy(const Patch& p, const std::vector<std::vector<double>>& rest
             // only lengthens distances).
             if ((q0 - p0).squaredNorm() > reach * reach) return;
             const V3 metric = contact_scale(ya, yb);
-            auto [s, t] =
-                closest_parameters(metric.cwiseProduct(p0), metric.cwiseProduct(p1),
-                                   metric.cwiseProduct(q0), metric.cwiseProduct(q1));
-            V3 d = metric.cwiseProduct((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t));
-            double dist = d.norm();
-            double delta =
-                (ya.half_width + yb.half_width) * (1 + params.contact_margin) - dist;
-            if (delta <= 0 || dist <= 0) return;
-            touches[row].push_back(
-                {a, b, s, t, params.contact * delta * delta * delta / 3,
-                 metric.cwiseProduct(d * (-params.contact * delta * delta / dist))});
+            const double reach_ab =
+                (ya.half_width + yb.half_width) * (1 + params.contact_margin);
+            auto touch = [&](double s, double t, double weight) {
+                const V3 d =
+                    metric.cwiseProduct((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t));
+                const double dist = d.norm(), delta = reach_ab - dist;
+                if (delta <= 0 || dist <= 0) return;
+                touches[row].push_back(
+                    {a, b, s, t, delta, metric.cwiseProduct(d / dist), weight});
+            };
+            if (ya.warp != yb.warp) {
+                auto [s, t] =
+                    closest_parameters(metric.cwiseProduct(p0), metric.cwiseProduct(p1),
+                                       metric.cwiseProduct(q0), metric.cwiseProduct(q1));
+                touch(s, t, 1);
+                return;
+            }
+            // Yarns side by side lie near parallel, where the closest points of two
+            // segments jump from end to end as they tilt and the force with them. So
+            // each segment's first node meets the other segment instead (a distance
+            // smooth in every node), each at half weight.
+            const V3 mp0 = metric.cwiseProduct(p0), mq0 = metric.cwiseProduct(q0);
+            const V3 ma = metric.cwiseProduct(p1 - p0), mb = metric.cwiseProduct(q1 - q0);
+            touch(0, std::clamp((mp0 - mq0).dot(mb) / mb.squaredNorm(), 0.0, 1.0), 0.5);
+            touch(std::clamp((mq0 - mp0).dot(ma) / ma.squaredNorm(), 0.0, 1.0), 0, 0.5);
         });
     });
+    if (listed) listed->clear();
     for (const std::vector<Touch>& row : touches)
         for (const Touch& c : row) {
-            energy += c.energy;
-            add(c.a.yarn, c.a.index, c.g * (1 - c.s));
-            add(c.a.yarn, c.a.index + 1, c.g * c.s);
-            add(c.b.yarn, c.b.index, -c.g * (1 - c.t));
-            add(c.b.yarn, c.b.index + 1, -c.g * c.t);
+            energy += c.weight * params.contact * c.delta * c.delta * c.delta / 3;
+            const V3 g = c.normal * (-c.weight * params.contact * c.delta * c.delta);
+            add(c.a.yarn, c.a.index, g * (1 - c.s));
+            add(c.a.yarn, c.a.index + 1, g * c.s);
+            add(c.b.yarn, c.b.index, -g * (1 - c.t));
+            add(c.b.yarn, c.b.index + 1, -g * c.t);
+            if (listed) listed->push_back(c);
         }
     return energy;
 }
 
-RelaxReport relax(Patch& p, const RelaxParams& params, const std::atomic<bool>* stop,
-                  const std::function<void(const RelaxStep&)>& progress) {
-    params.validate();
-    const std::vector<std::vector<double>> rest = segment_lengths(p);
+Eigen::VectorXd detail::patch_vector(const Patch& p) {
     const std::vector<std::size_t> off = offsets(p);
-    const std::size_t n = off.back();
-    auto to_vector = [&](const Patch& q) {
-        Eigen::VectorXd x(static_cast<Eigen::Index>(n));
-        for (std::size_t y = 0; y < q.yarns.size(); ++y)
-            for (std::size_t k = 0; k < q.yarns[y].points.size(); ++k)
-                x.segment<3>(long(off[y] + 3 * k)) = q.yarns[y].points[k];
-        return x;
-    };
-    auto from_vector = [&](const Eigen::VectorXd& x, Patch& q) {
-        for (std::size_t y = 0; y < q.yarns.size(); ++y)
-            for (std::size_t k = 0; k < q.yarns[y].points.size(); ++k)
-                q.yarns[y].points[k] = x.segment<3>(long(off[y] + 3 * k));
-    };
+    Eigen::VectorXd x(static_cast<Eigen::Index>(off.back()));
+    for (std::size_t y = 0; y < p.yarns.size(); ++y)
+        for (std::size_t k = 0; k < p.yarns[y].points.size(); ++k)
+            x.segment<3>(long(off[y] + 3 * k)) = p.yarns[y].points[k];
+    return x;
+}
+
+void detail::set_patch_vector(const Eigen::VectorXd& x, Patch& p) {
+    long i = 0;
+    for (PatchYarn& y : p.yarns)
+        for (V3& q : y.points) {
+            q = x.segment<3>(i);
+            i += 3;
+        }
+}
+
+namespace {
+
+RelaxReport relax_lbfgs(Patch& p, const std::vector<std::vector<double>>& rest,
+                        const RelaxParams& params, const std::atomic<bool>* stop,
+                        const std::function<void(const RelaxStep&)>& progress) {
+    const std::size_t n = offsets(p).back();
+    auto to_vector = detail::patch_vector;
+    auto from_vector = detail::set_patch_vector;
     Patch trial = p;
     std::vector<double> gbuf;
     auto evaluate = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
@@ -390,6 +410,29 @@ RelaxReport relax(Patch& p, const RelaxParams& params, const std::atomic<bool>* 
     report.converged = report.converged || report.residual <= force_tolerance;
     from_vector(x, p);
     return report;
+}
+
+}  // namespace
+
+RelaxReport relax(Patch& p, const RelaxParams& params, const std::atomic<bool>* stop,
+                  const std::function<void(const RelaxStep&)>& progress) {
+    return relax(p, segment_lengths(p), params, stop, progress);
+}
+
+RelaxReport relax(Patch& p, const std::vector<std::vector<double>>& rest,
+                  const RelaxParams& params, const std::atomic<bool>* stop,
+                  const std::function<void(const RelaxStep&)>& progress) {
+    params.validate();
+    bool matches = rest.size() == p.yarns.size();
+    for (std::size_t y = 0; matches && y < rest.size(); ++y) {
+        matches = rest[y].size() == p.yarns[y].points.size();
+        for (const double l : rest[y]) matches = matches && std::isfinite(l) && l > 0;
+    }
+    require(matches, "rest lengths must be positive, one per segment of every yarn",
+            "relax");
+    return params.solver == RelaxParams::Solver::GaussNewton
+               ? detail::relax_gauss_newton(p, rest, params, stop, progress)
+               : relax_lbfgs(p, rest, params, stop, progress);
 }
 
 namespace {

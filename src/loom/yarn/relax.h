@@ -15,16 +15,27 @@ struct RelaxParams {
     double bend = 0.05;    ///< k_b: E = k_b |kappa b|^2 / l_bar per node (mm^2)
     /// k_c: E = k_c delta^3 / 3 per pair of segments of different yarns whose centerlines
     /// come delta inside (1 + margin)(w_a + w_b), w the half-widths, distances measured
-    /// with z stretched by (w_a + w_b) / (h_a + h_b) for elliptical yarns (h the
-    /// half-heights), so that crossing yarns keep h_a + h_b apart vertically
+    /// in the pair's contact metric (each axis scaled by the pair's half-axis sum along
+    /// it, see relax.cpp's contact_scale), so that crossing yarns keep h_a + h_b apart
+    /// vertically (h the half-heights). Yarns side by side (both warp or both weft),
+    /// near parallel, meet node against segment instead (half weight each way): the
+    /// closest points of two near-parallel segments jump from end to end, and the force
+    /// with them.
     double contact = 3000;
     double contact_margin = 0.01;  ///< contact starts at (1 + margin)(w_a + w_b)
     double contraction = 0.9;      ///< rest length / initial length: the weaving tension
     /// k_p: E = k_p n zbar^2 per yarn of n nodes and mean height zbar. A periodic patch
     /// of a free sheet has soft out-of-plane undulations (whole yarns drifting up or down
     /// at the patch's wavelength) that only bending resists; this weak spring holds each
-    /// yarn's mean height on the cloth's mid-plane, as a flat cloth is.
+    /// yarn's mean height on the cloth's mid-plane, as a flat cloth is. Likewise, for a
+    /// yarn with a lane (PatchYarn::lane), its mean position across (the reed's slot of
+    /// a warp end, the beaten-in place of a pick): yarns that nearly fill their spacing
+    /// could otherwise drift sideways, bunching at almost no cost.
     double plane = 0.01;
+    /// The minimiser: Gauss-Newton steps with preconditioned conjugate gradients, or
+    /// L-BFGS (first order, the solver of Loom's first versions).
+    enum class Solver { GaussNewton, Lbfgs };
+    Solver solver = Solver::GaussNewton;
     int max_iterations = 5000;
     double tolerance = 1e-6;  ///< converged when the largest force < tolerance x k_s
     int history = 8;          ///< L-BFGS pairs
@@ -60,13 +71,22 @@ struct RelaxStep {
     double residual = 0;  ///< largest force component
 };
 
-/// \brief Relaxes \p patch to equilibrium with L-BFGS (two-loop recursion, strong Wolfe
-/// line search; the energy decreases at every accepted step), rest lengths from the
-/// patch as given. The lattice is kept, so the result tiles. Stops early when \p stop is
-/// set, leaving \p patch at its lowest energy so far (the report not converged); calls
-/// \p progress after every accepted step. Throws Error for invalid parameters.
+/// \brief Relaxes \p patch to equilibrium with params.solver (Gauss-Newton: see
+/// gauss_newton.h; L-BFGS: two-loop recursion, strong Wolfe line search; with either the
+/// energy decreases at every accepted step, up to its rounding), rest lengths from the
+/// patch as given. The
+/// lattice is kept, so the result tiles. Stops early when \p stop is set, leaving \p
+/// patch at its lowest energy so far (the report not converged); calls \p progress after
+/// every accepted step. Throws Error for invalid parameters.
 RelaxReport relax(Patch& patch, const RelaxParams& params,
                   const std::atomic<bool>* stop = nullptr,
+                  const std::function<void(const RelaxStep&)>& progress = {});
+
+/// relax() with the rest lengths given (per yarn, per segment, before the contraction):
+/// a patch refined from a relaxed coarser one keeps the rest lengths of its own initial
+/// layout. Throws Error unless \p rest matches the patch's segments.
+RelaxReport relax(Patch& patch, const std::vector<std::vector<double>>& rest,
+                  const RelaxParams& params, const std::atomic<bool>* stop = nullptr,
                   const std::function<void(const RelaxStep&)>& progress = {});
 
 /// The smallest distance between the centerline polylines of two different yarns (over
