@@ -270,18 +270,19 @@ TEST(Cli, Sim2dCtrlCWritesWhatFinishedAndExits130) {
     std::filesystem::remove(path);
 }
 
-// A relaxation far too long to finish (128 yarns, 65,536 nodes), interrupted after three
-// seconds: it said where it was every two seconds, wrote the patch relaxed so far with
-// its plies, marked not converged, and exits 130.
+// A relaxation far too long to finish (a dense 52 x 38, 8-shaft draft: 90 flattened
+// yarns, 31,616 nodes), interrupted after three seconds: it said where it was every two
+// seconds, wrote the patch relaxed so far with its plies, marked not converged, and
+// exits 130.
 TEST(Cli, WeaveCtrlCWritesThePatchSoFarAndExits130) {
     const auto base = std::filesystem::temp_directory_path()
                       / ("loom_cli_weave_int_" + std::to_string(::getpid()));
     const std::string out = base.string() + ".json", log = base.string() + ".log";
-    EXPECT_EQ(
-        exit_status_after_ctrl_c(
-            "weave --pattern satin:8 --ends 64 --picks 64 --out " + out + " 2> " + log,
-            3),
-        130);
+    const std::string draft =
+        std::string(LOOM_SOURCE_DIR) + "/bench/drafts/shafts8_52x38.wif";
+    EXPECT_EQ(exit_status_after_ctrl_c(
+                  "weave --pattern " + draft + " --out " + out + " 2> " + log, 3),
+              130);
     std::ifstream in(out);
     ASSERT_TRUE(in) << "no patch written";
     const auto j = nlohmann::json::parse(in);
@@ -289,7 +290,7 @@ TEST(Cli, WeaveCtrlCWritesThePatchSoFarAndExits130) {
     EXPECT_GT(j["relaxation"]["iterations"].get<int>(), 0);
     EXPECT_LT(j["relaxation"]["energy"].get<double>(),
               j["relaxation"]["initial_energy"].get<double>());
-    EXPECT_EQ(j["yarns"].size(), 128u);
+    EXPECT_EQ(j["yarns"].size(), 90u);
     std::stringstream text;
     text << std::ifstream(log).rdbuf();
     EXPECT_NE(text.str().find("relax: iteration"), std::string::npos) << text.str();

@@ -245,10 +245,11 @@ RelaxReport relax_gauss_newton(Patch& patch, const std::vector<std::vector<doubl
             d = -g;
             slope = g.dot(d);
         }
-        // Backtracking to sufficient decrease (Armijo, c1 = 1e-4).
+        // Backtracking to sufficient decrease (Armijo, c1 = 1e-4), ten halvings at most:
+        // a direction that needs more is not worth it, a damped one is tried instead.
         bool accepted = false;
         double e_new = e, step_taken = 0;
-        for (double step = 1; step > 1e-12 && !accepted; step *= 0.5) {
+        for (double step = 1; step > 1e-3 && !accepted; step *= 0.5) {
             x_new = x + step * d;
             e_new = evaluate(x_new, trial, g_new, trial_touches);
             // Below the energy's rounding, Hager and Zhang's (2005) approximate Wolfe
