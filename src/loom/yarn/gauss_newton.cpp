@@ -26,7 +26,8 @@ void add_block(Triplets& t, int n, int a, int b, const M3& m) {
 GaussNewtonHessian::GaussNewtonHessian(const Patch& p,
                                        const std::vector<std::vector<double>>& rest,
                                        const RelaxParams& params,
-                                       const std::vector<Touch>& touches, double damping)
+                                       const std::vector<Touch>& touches, double damping,
+                                       bool exact)
     : m_params(params),
       m_off(offsets(p)),
       m_touches(touches),
@@ -55,6 +56,12 @@ GaussNewtonHessian::GaussNewtonHessian(const Patch& p,
         add_side(c.b, 1 - c.t, c.t, nn);
     }
     parallel_for(p.yarns.size(), [&](std::uint64_t yi) { factor(m_yarns[yi]); });
+    if (exact) {
+        m_blocks.resize(m_touches.size());
+        parallel_for(m_touches.size(), [&](std::uint64_t i) {
+            m_blocks[i] = contact_hessian(p, m_touches[i]);
+        });
+    }
     m_diagonal.resize(long(m_off.back()));
     for (std::size_t y = 0; y < m_yarns.size(); ++y)
         m_diagonal.segment(long(m_off[y]), m_yarns[y].diagonal.size()) =
@@ -158,6 +165,18 @@ void GaussNewtonHessian::apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) c
             if (y.lane_axis >= 0) out[i0 + y.lane_axis] += y.plane * lane_sum;
         }
     });
+    if (!m_blocks.empty()) {
+        for (std::size_t i = 0; i < m_touches.size(); ++i) {
+            const Touch& c = m_touches[i];
+            const long at[4] = {index(c.a, 0), index(c.a, 1), index(c.b, 0),
+                                index(c.b, 1)};
+            Eigen::Matrix<double, 12, 1> ve;
+            for (int j = 0; j < 4; ++j) ve.segment<3>(3 * j) = v.segment<3>(at[j]);
+            const Eigen::Matrix<double, 12, 1> fe = m_blocks[i] * ve;
+            for (int j = 0; j < 4; ++j) out.segment<3>(at[j]) += fe.segment<3>(3 * j);
+        }
+        return;
+    }
     for (const Touch& c : m_touches) {
         const long a0 = index(c.a, 0), a1 = index(c.a, 1);
         const long b0 = index(c.b, 0), b1 = index(c.b, 1);
@@ -172,6 +191,61 @@ void GaussNewtonHessian::apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) c
     }
 }
 
+Eigen::Matrix<double, 12, 12> GaussNewtonHessian::contact_hessian(const Patch& p,
+                                                                  const Touch& c) const {
+    using M12 = Eigen::Matrix<double, 12, 12>;
+    using V12 = Eigen::Matrix<double, 12, 1>;
+    const PatchYarn &ya = p.yarns[std::size_t(c.a.yarn)],
+                    &yb = p.yarns[std::size_t(c.b.yarn)];
+    const V3 p0 = node(ya, c.a.index), p1 = node(ya, c.a.index + 1);
+    V3 q0 = node(yb, c.b.index), q1 = node(yb, c.b.index + 1);
+    const V3 shift = minimum_image(q0 - p0, p) - (q0 - p0);
+    q0 += shift;
+    q1 += shift;
+    const V3 S = contact_scale(ya, yb);
+    const V3 a = S.cwiseProduct(p1 - p0), b = S.cwiseProduct(q1 - q0);
+    const V3 d = S.cwiseProduct(p0 + (p1 - p0) * c.s - q0 - (q1 - q0) * c.t);
+    const double dist = d.norm();
+    const V3 n = d / dist;
+    const M3 perp = (M3::Identity() - n * n.transpose()) / dist;
+    const double w[4] = {1 - c.s, c.s, c.t - 1, -c.t};
+    V12 dx;
+    M12 hd;
+    for (int i = 0; i < 4; ++i) {
+        dx.segment<3>(3 * i) = w[i] * n;
+        for (int j = 0; j < 4; ++j) hd.block<3, 3>(3 * i, 3 * j) = w[i] * w[j] * perp;
+    }
+    // The closest points move with the nodes: D(x) = min over the free parameters of
+    // D(x, s, t), so its Hessian is D_xx - D_xp D_pp^-1 D_px (p those parameters; for
+    // yarns side by side, the one of the segment a node meets).
+    const bool side = ya.warp == yb.warp;
+    const bool free_s = c.s > 0 && c.s<1, free_t = c.t> 0 && c.t < 1;
+    V12 ds, dt;
+    const double ws[4] = {-1, 1, 0, 0}, wt[4] = {0, 0, 1, -1};
+    for (int i = 0; i < 4; ++i) {
+        ds.segment<3>(3 * i) = ws[i] * n + w[i] * (perp * a);
+        dt.segment<3>(3 * i) = wt[i] * n - w[i] * (perp * b);
+    }
+    const double ass = a.dot(perp * a), att = b.dot(perp * b), ast = -a.dot(perp * b);
+    if (!side && free_s && free_t) {
+        const double det = ass * att - ast * ast;
+        if (det > 1e-12 * ass * att)
+            hd -= (att * ds * ds.transpose()
+                   - ast * (ds * dt.transpose() + dt * ds.transpose())
+                   + ass * dt * dt.transpose())
+                  / det;
+    } else if (free_s && ass > 0 && (!side || c.t == 0)) {
+        hd -= ds * ds.transpose() / ass;
+    } else if (free_t && att > 0 && (!side || c.s == 0)) {
+        hd -= dt * dt.transpose() / att;
+    }
+    const double k = c.weight * m_params.contact;
+    M12 h = 2 * k * c.delta * dx * dx.transpose() - k * c.delta * c.delta * hd;
+    for (int i = 0; i < 12; ++i)
+        for (int j = 0; j < 12; ++j) h(i, j) *= S[i % 3] * S[j % 3];
+    return h;
+}
+
 void GaussNewtonHessian::precondition(const Eigen::VectorXd& r,
                                       Eigen::VectorXd& z) const {
     z.resize(r.size());
@@ -184,15 +258,18 @@ void GaussNewtonHessian::precondition(const Eigen::VectorXd& r,
 namespace {
 
 /// An approximate solution of H d = b by preconditioned conjugate gradients from d = 0,
-/// stopped when the residual falls below \p tolerance |b| (or after \p iterations).
+/// stopped when the residual falls below \p tolerance |b| (or after \p iterations, or
+/// once \p stop is set).
 Eigen::VectorXd conjugate_gradients(const GaussNewtonHessian& h, const Eigen::VectorXd& b,
-                                    double tolerance, int iterations) {
+                                    double tolerance, int iterations,
+                                    const std::atomic<bool>* stop) {
     Eigen::VectorXd d = Eigen::VectorXd::Zero(b.size()), r = b, z, q, hq;
     h.precondition(r, z);
     q = z;
     double rz = r.dot(z);
     const double target = tolerance * b.norm();
     for (int i = 0; i < iterations && r.norm() > target; ++i) {
+        if (stop && stop->load(std::memory_order_relaxed)) break;
         h.apply(q, hq);
         const double curvature = q.dot(hq);
         if (!(curvature > 0)) {
@@ -231,6 +308,11 @@ RelaxReport relax_gauss_newton(Patch& patch, const std::vector<std::vector<doubl
     report.initial_energy = e;
     const double force_tolerance = params.tolerance * params.stretch;
     double damping = 1e-3;
+    // Whole steps that lowered the energy by much more than the model said, in a row: the
+    // model is too stiff (sliding contacts, whose curvature it drops), and near
+    // equilibrium, from the fifth on, the contacts' exact Hessian replaces it.
+    int too_stiff = 0;
+    bool exact = false;
     for (int it = 0; it < params.max_iterations; ++it) {
         report.residual = g.lpNorm<Eigen::Infinity>();
         if (report.residual <= force_tolerance) {
@@ -238,8 +320,8 @@ RelaxReport relax_gauss_newton(Patch& patch, const std::vector<std::vector<doubl
             break;
         }
         if (stop && stop->load(std::memory_order_relaxed)) break;
-        const GaussNewtonHessian h(at, rest, params, touches, damping);
-        Eigen::VectorXd d = conjugate_gradients(h, -g, 0.05, 200);
+        const GaussNewtonHessian h(at, rest, params, touches, damping, exact);
+        Eigen::VectorXd d = conjugate_gradients(h, -g, 0.05, 200, stop);
         double slope = g.dot(d);
         if (!(slope < 0)) {
             d = -g;
@@ -272,6 +354,13 @@ RelaxReport relax_gauss_newton(Patch& patch, const std::vector<std::vector<doubl
         }
         damping =
             step_taken == 1 ? std::max(damping / 3, 1e-9) : std::min(damping * 4, 1e6);
+        if (!exact && step_taken == 1) {
+            Eigen::VectorXd hd;
+            h.apply(d, hd);
+            const double predicted = slope + 0.5 * d.dot(hd);
+            too_stiff = (e_new - e) < 1.5 * predicted ? too_stiff + 1 : 0;
+            exact = too_stiff >= 5 && report.residual < 0.1 * params.stretch;
+        }
         std::swap(x, x_new);
         std::swap(g, g_new);
         std::swap(at, trial);

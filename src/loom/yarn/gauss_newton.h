@@ -26,10 +26,12 @@ namespace loom::yarn::detail {
 class GaussNewtonHessian {
 public:
     /// At \p patch, whose touching pairs are \p touches (kept by reference), plus
-    /// \p damping times its diagonal.
+    /// \p damping times its diagonal; with \p exact, each contact's exact Hessian
+    /// (contact_hessian) in place of its Gauss-Newton term (the preconditioner keeps
+    /// that: definite).
     GaussNewtonHessian(const Patch& patch, const std::vector<std::vector<double>>& rest,
                        const RelaxParams& params, const std::vector<Touch>& touches,
-                       double damping = 0);
+                       double damping = 0, bool exact = false);
 
     /// out = H v.
     void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) const;
@@ -57,7 +59,15 @@ private:
                     Yarn& out) const;
     void factor(Yarn& yarn) const;
 
+    /// The exact Hessian of one touching pair's energy w k delta^3 / 3 with respect to
+    /// its four nodes: 2 w k delta grad D grad D^T - w k delta^2 Hess D, D the contact
+    /// distance, whose closest points move with the nodes; indefinite where the yarns can
+    /// slide or roll past each other.
+    Eigen::Matrix<double, 12, 12> contact_hessian(const Patch& patch,
+                                                  const Touch& c) const;
+
     const RelaxParams& m_params;
+    std::vector<Eigen::Matrix<double, 12, 12>> m_blocks;  ///< per touch, if exact
     std::vector<std::size_t> m_off;
     const std::vector<Touch>& m_touches;
     std::vector<Yarn> m_yarns;
@@ -68,8 +78,12 @@ private:
 /// \brief Minimises patch_energy() from \p patch by Gauss-Newton steps: each solves
 /// (H + mu D) d = -g by conjugate gradients preconditioned yarn by yarn (H the
 /// GaussNewtonHessian, D its diagonal, mu a damping raised where a step must be cut and
-/// lowered where it is taken whole) and backtracks along d until the energy decreases
-/// enough (Armijo). Same contract as relax().
+/// lowered where it is taken whole; the conjugate gradients stop at a direction of
+/// negative curvature) and backtracks along d until the energy decreases enough
+/// (Armijo). Once five whole steps in a row have lowered the energy by over 1.5 times
+/// what the model predicted (it is too stiff: the contacts' dropped curvature) and the
+/// largest force is below 0.1 k_s, the contacts' exact Hessian is used: the terminal
+/// convergence of Newton's method. Same contract as relax().
 RelaxReport relax_gauss_newton(Patch& patch, const std::vector<std::vector<double>>& rest,
                                const RelaxParams& params, const std::atomic<bool>* stop,
                                const std::function<void(const RelaxStep&)>& progress);
