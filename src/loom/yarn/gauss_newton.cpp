@@ -306,7 +306,6 @@ RelaxReport relax_gauss_newton(Patch& patch, const std::vector<std::vector<doubl
     Eigen::VectorXd x = patch_vector(patch), g, x_new, g_new;
     double e = evaluate(x, at, g, touches);
     report.initial_energy = e;
-    const double force_tolerance = params.tolerance * params.stretch;
     double damping = 1e-3;
     // Whole steps that lowered the energy by much more than the model said, in a row: the
     // model is too stiff (sliding contacts, whose curvature it drops), and near
@@ -314,12 +313,7 @@ RelaxReport relax_gauss_newton(Patch& patch, const std::vector<std::vector<doubl
     int too_stiff = 0;
     bool exact = false;
     for (int it = 0; it < params.max_iterations; ++it) {
-        report.residual = g.lpNorm<Eigen::Infinity>();
-        if (report.residual <= force_tolerance) {
-            report.converged = true;
-            break;
-        }
-        if (stop && stop->load(std::memory_order_relaxed)) break;
+        if (should_stop(report, g, params, stop)) break;
         const GaussNewtonHessian h(at, rest, params, touches, damping, exact);
         Eigen::VectorXd d = conjugate_gradients(h, -g, 0.05, 200, stop);
         double slope = g.dot(d);
@@ -346,8 +340,9 @@ RelaxReport relax_gauss_newton(Patch& patch, const std::vector<std::vector<doubl
         }
         report.iterations = it + 1;
         if (!accepted) {
-            // No decrease even along a tiny step: a direction nearer the gradient, until
-            // the damping dwarfs the Hessian (then no step decreases the energy).
+            // No decrease within ten halvings: damp, so that the next direction lies
+            // nearer the gradient, until the damping dwarfs the Hessian (then no step
+            // decreases the energy).
             if (damping >= 1e6) break;
             damping = std::min(damping * 100, 1e6);
             continue;
@@ -369,10 +364,7 @@ RelaxReport relax_gauss_newton(Patch& patch, const std::vector<std::vector<doubl
         report.energies.push_back(e);
         if (progress) progress({it + 1, e, g.lpNorm<Eigen::Infinity>()});
     }
-    report.energy = e;
-    report.residual = g.lpNorm<Eigen::Infinity>();
-    report.converged = report.converged || report.residual <= force_tolerance;
-    set_patch_vector(x, patch);
+    finish(report, x, e, g, params, patch);
     return report;
 }
 

@@ -281,36 +281,43 @@ void detail::set_patch_vector(const Eigen::VectorXd& x, Patch& p) {
         }
 }
 
+bool detail::should_stop(RelaxReport& report, const Eigen::VectorXd& g,
+                         const RelaxParams& params, const std::atomic<bool>* stop) {
+    report.residual = g.lpNorm<Eigen::Infinity>();
+    report.converged = report.residual <= params.tolerance * params.stretch;
+    return report.converged || (stop && stop->load(std::memory_order_relaxed));
+}
+
+void detail::finish(RelaxReport& report, const Eigen::VectorXd& x, double energy,
+                    const Eigen::VectorXd& g, const RelaxParams& params, Patch& patch) {
+    report.energy = energy;
+    report.residual = g.lpNorm<Eigen::Infinity>();
+    report.converged = report.residual <= params.tolerance * params.stretch;
+    set_patch_vector(x, patch);
+}
+
 namespace {
 
 RelaxReport relax_lbfgs(Patch& p, const std::vector<std::vector<double>>& rest,
                         const RelaxParams& params, const std::atomic<bool>* stop,
                         const std::function<void(const RelaxStep&)>& progress) {
     const std::size_t n = offsets(p).back();
-    auto to_vector = detail::patch_vector;
-    auto from_vector = detail::set_patch_vector;
     Patch trial = p;
     std::vector<double> gbuf;
     auto evaluate = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
-        from_vector(x, trial);
+        detail::set_patch_vector(x, trial);
         double e = patch_energy(trial, rest, params, &gbuf);
         g = Eigen::Map<Eigen::VectorXd>(gbuf.data(), long(n));
         return e;
     };
 
     RelaxReport report;
-    Eigen::VectorXd x = to_vector(p), g, x_new, g_new;
+    Eigen::VectorXd x = detail::patch_vector(p), g, x_new, g_new;
     double e = evaluate(x, g);
     report.initial_energy = e;
     std::deque<std::pair<Eigen::VectorXd, Eigen::VectorXd>> memory;  // (s, y)
-    const double force_tolerance = params.tolerance * params.stretch;
     for (int it = 0; it < params.max_iterations; ++it) {
-        report.residual = g.lpNorm<Eigen::Infinity>();
-        if (report.residual <= force_tolerance) {
-            report.converged = true;
-            break;
-        }
-        if (stop && stop->load(std::memory_order_relaxed)) break;
+        if (detail::should_stop(report, g, params, stop)) break;
         // Two-loop recursion: d = -H g.
         Eigen::VectorXd q = g;
         std::vector<double> alpha(memory.size());
@@ -405,10 +412,7 @@ RelaxReport relax_lbfgs(Patch& p, const std::vector<std::vector<double>>& rest,
         report.energies.push_back(e);
         if (progress) progress({it + 1, e, g.lpNorm<Eigen::Infinity>()});
     }
-    report.energy = e;
-    report.residual = g.lpNorm<Eigen::Infinity>();
-    report.converged = report.converged || report.residual <= force_tolerance;
-    from_vector(x, p);
+    detail::finish(report, x, e, g, params, p);
     return report;
 }
 

@@ -4,6 +4,7 @@
 // gauss_newton.cpp); not part of the library's interface.
 
 #include <Eigen/Core>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <utility>
@@ -66,6 +67,18 @@ std::pair<double, double> closest_parameters(const Eigen::Vector3d& p0,
 /// The patch's nodes as one vector (3 per node, yarns in order), and back.
 Eigen::VectorXd patch_vector(const Patch& patch);
 void set_patch_vector(const Eigen::VectorXd& x, Patch& patch);
+
+/// A solver's test before each step: records the largest force of \p g in \p report and
+/// says whether to stop, converged (that force below the tolerance) or told to (\p stop
+/// set).
+bool should_stop(RelaxReport& report, const Eigen::VectorXd& g, const RelaxParams& params,
+                 const std::atomic<bool>* stop);
+
+/// Ends a solver's \p report at its last iterate \p x, of energy \p energy and gradient
+/// \p g (converged if its largest force is below the tolerance), and writes \p x into
+/// \p patch.
+void finish(RelaxReport& report, const Eigen::VectorXd& x, double energy,
+            const Eigen::VectorXd& g, const RelaxParams& params, Patch& patch);
 
 /// \brief One pair of segments in contact: segment a.index -> a.index + 1 of yarn
 /// a.yarn and likewise b, closest at parameters s and t (for yarns side by side, one
