@@ -116,13 +116,14 @@ void write_inversion(const inverse::Capture& capture, const fs::path& capture_pa
     spdlog::info("inverted in {:.1f} s: {}; photo | render | difference in {}",
                  p.invert_seconds, thread_file.string(), (out / "sheets").string());
     const fs::path truth_path = capture_path.parent_path() / "truth.json";
+    std::error_code ec;  // an unreadable place holds no truth
     if (held_out) {
         nlohmann::ordered_json h = {
             {"capture", held_out_path.string()},
             {"relative_rms_error_per_photo",
              photo_errors(*held_out, best.params, out / "sheets")}};
         const auto* thread = std::get_if<fiber::ThreadParams<double, 3>>(&best.params);
-        if (thread && fs::exists(truth_path)) {
+        if (thread && fs::exists(truth_path, ec)) {
             const fiber::ThreadParams<double, 3> truth = io::read_thread_file(truth_path);
             for (const inverse::Photo& photo : held_out->photos) {
                 const double d = inverse::appearance_difference(*held_out, photo, *thread,
@@ -138,6 +139,7 @@ void write_inversion(const inverse::Capture& capture, const fs::path& capture_pa
 }
 
 void run(const PredictArgs& a) {
+    std::error_code ec;  // files beside the capture that cannot be looked up are absent
     require(a.spp >= 1 && a.spp <= 65536 && a.res >= 16 && a.res <= 4096,
             "--spp must be in [1, 65536] and --res in [16, 4096]", "command line");
     require(a.photo_size >= 16 && a.photo_size <= 2048,
@@ -157,10 +159,10 @@ void run(const PredictArgs& a) {
     // or truth_yarns.xml beside a synthetic capture. Read here, not after inverting.
     fs::path reference_yarns = a.reference_yarns;
     if (reference_yarns.empty()
-        && fs::exists(capture_path.parent_path() / "truth_yarns.xml"))
+        && fs::exists(capture_path.parent_path() / "truth_yarns.xml", ec))
         reference_yarns = capture_path.parent_path() / "truth_yarns.xml";
     if (!reference_yarns.empty()) {
-        require(fs::is_regular_file(reference_yarns),
+        require(fs::is_regular_file(reference_yarns, ec),
                 fmt::format("--reference-yarns: no file '{}'", reference_yarns.string()),
                 "command line");
         reference_yarns = fs::absolute(reference_yarns);
@@ -174,7 +176,8 @@ void run(const PredictArgs& a) {
     const inverse::Capture capture = io::read_capture_file(capture_path);
     // The views held out: the option's, or heldout.json beside the capture.
     ModelArgs model = a.model;
-    if (model.heldout.empty() && fs::exists(capture_path.parent_path() / "heldout.json"))
+    if (model.heldout.empty()
+        && fs::exists(capture_path.parent_path() / "heldout.json", ec))
         model.heldout = (capture_path.parent_path() / "heldout.json").string();
     inverse::Capture held_out;
     apply_model_options(model, options.invert, held_out);

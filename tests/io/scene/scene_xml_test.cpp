@@ -249,6 +249,21 @@ TEST(SceneXml, IncludesResolveRelativeToTheIncludingFile) {
               (dir.path() / "mesh.obj").string());
 }
 
+// fuzz_scene_xml's find: a filename in an included file too long for the file system
+// to look up (ENAMETOOLONG) made the Mitsuba-style lookup throw std::filesystem's error,
+// which ended the program. Such a name resolves beside its file, for its reader to
+// reject.
+TEST(SceneXml, AFilenameTooLongToLookUpResolvesLocally) {
+    TempDir dir("scene_xml_long_name");
+    const std::string name(4000, 'n');
+    dir.write("shape.xml", "<shape type=\"obj\"><string name=\"filename\" value=\"" + name
+                               + "\"/></shape>\n");
+    dir.write("main.xml", scene("<include filename=\"shape.xml\"/>"));
+    ObjectPtr s = parse_scene_file(dir.path() / "main.xml");
+    ASSERT_EQ(s->children.size(), 1u);
+    EXPECT_EQ(s->children[0]->get_string("filename"), (dir.path() / name).string());
+}
+
 TEST(SceneXml, IncludeCycleIsAnError) {
     TempDir dir("scene_xml_cycle");
     std::filesystem::path loop =

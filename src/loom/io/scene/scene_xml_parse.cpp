@@ -608,8 +608,12 @@ private:
         if (path.is_absolute()) return filename;
         std::filesystem::path local = (file.dir() / path).lexically_normal();
         std::filesystem::path from_main = (m_main_dir / path).lexically_normal();
-        bool mitsuba_style = file.depth() > 0 && !std::filesystem::exists(local)
-                             && std::filesystem::exists(from_main);
+        // A name the file system cannot even look up (too long, say) resolves locally,
+        // and its reader reports it.
+        std::error_code local_error, main_error;
+        bool mitsuba_style = file.depth() > 0
+                             && !std::filesystem::exists(local, local_error)
+                             && std::filesystem::exists(from_main, main_error);
         return (mitsuba_style ? from_main : local).string();
     }
 
