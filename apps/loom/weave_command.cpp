@@ -36,8 +36,9 @@ struct WeaveArgs {
 };
 
 yarn::WeaveDraft load_draft(const std::string& pattern) {
+    std::error_code ec;  // a name no file can have is a pattern name, or an error there
     if (std::filesystem::path(pattern).extension() == ".wif"
-        || std::filesystem::exists(pattern)) {
+        || std::filesystem::exists(pattern, ec)) {
         io::WifDocument doc = io::read_wif_file(pattern);
         for (const std::string& w : doc.warnings) spdlog::warn("{}", w);
         return doc.draft;
@@ -121,8 +122,17 @@ void run(WeaveArgs& a) {
     double worst = 0;
     for (const yarn::PliedYarn& y : plies)
         for (const yarn::BsplineFit& f : y.plies) worst = std::max(worst, f.max_error);
-    spdlog::info("{} yarns, {} plies each; B-spline fit error up to {:.3g} mm",
-                 plies.size(), a.plies.count, worst);
+    // A cusp folds a ply back on itself (patch_plies.h: sharpest_ply_turn); a smooth
+    // helix turns about 4 to 11 degrees per chord, a cusp 30 or more.
+    const double sharpest_turn = yarn::sharpest_ply_turn(plies) * 180 / Pi;
+    spdlog::info(
+        "{} yarns, {} plies each; B-spline fit error up to {:.3g} mm, sharpest "
+        "ply turn {:.1f} deg per chord",
+        plies.size(), a.plies.count, worst, sharpest_turn);
+    if (sharpest_turn > 30)
+        spdlog::warn(
+            "a ply turns {:.0f} degrees in one chord: a cusp where its yarn kinks",
+            sharpest_turn);
 
     nlohmann::ordered_json params = {
         {"pattern", a.pattern},
@@ -141,6 +151,7 @@ void run(WeaveArgs& a) {
         {"solver", a.solver},
         {"relaxed", !a.no_relax},
         {"min_clearance", clearance},
+        {"ply_sharpest_turn_deg", sharpest_turn},
         {"plies", a.plies.count},
         {"ply_pitch", a.plies.pitch},
     };

@@ -3,10 +3,12 @@
 // stop.
 
 #include <atomic>
+#include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include <loom/core/error.h>
 #include <loom/yarn/weave.h>
 
 namespace loom::yarn {
@@ -138,6 +140,47 @@ TEST(Weave, StopKeepsTheBestPatchSoFar) {
     const auto rest = segment_lengths(initial_patch(w.draft, options.layout));
     EXPECT_DOUBLE_EQ(patch_energy(w.patch, rest, options.relax, nullptr), w.relax.energy);
     EXPECT_EQ(w.plies.size(), w.patch.yarns.size());
+}
+
+// Relaxed cloth has smooth plies: built-in weaves, and a dense satin whose flattened
+// yarns fill 0.8 of their spacing, turn at most 15 degrees per chord (a helix turns
+// about 4 to 11), far from a cusp's fold.
+TEST(Weave, RelaxedPliesHaveNoCusps) {
+    WeaveDraft dense = builtin_draft("satin:5");
+    for (double& t : dense.warp_thickness) t = 0.8;
+    for (double& t : dense.weft_thickness) t = 0.8;
+    for (const WeaveDraft& draft : {builtin_draft("plain"), builtin_draft("twill:2/1"),
+                                    builtin_draft("satin:8"), dense}) {
+        const Weave w = weave(draft, {});
+        ASSERT_TRUE(w.relax.converged) << draft.name;
+        EXPECT_LT(sharpest_ply_turn(w.plies), 15 * Pi / 180) << draft.name;
+    }
+}
+
+// A yarn that kinks (a zigzag of 90-degree corners, sharper than its helix can follow)
+// gives plies that fold there: the metric above sees it (about 40 degrees per chord).
+TEST(Weave, AKinkedYarnsPliesShowACusp) {
+    Patch kinked;
+    kinked.lattice_a = Eigen::Vector3d(2, 0, 0);
+    kinked.lattice_b = Eigen::Vector3d(0, 4, 0);
+    PatchYarn& yarn = kinked.yarns.emplace_back();
+    yarn.half_width = yarn.half_height = 0.5;
+    yarn.period = kinked.lattice_b;
+    for (int k = 0; k < 32; ++k) {
+        const double y = 0.125 * k,
+                     phase = std::fmod(y, 2.0);  // corners at y = 0, 1, ...
+        yarn.points.emplace_back(0, y, phase < 1 ? phase : 2 - phase);
+    }
+    EXPECT_GT(sharpest_ply_turn(ply_patch(kinked, {})), 30 * Pi / 180);
+}
+
+// Its sampling is checked.
+TEST(Weave, SharpestPlyTurnRejectsBadSampling) {
+    WeaveOptions options;
+    options.relax_patch = false;
+    const Weave w = weave(builtin_draft("plain"), options);
+    EXPECT_THROW((void)sharpest_ply_turn(w.plies, 0), Error);
+    EXPECT_THROW((void)sharpest_ply_turn(w.plies, 65), Error);
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -51,6 +52,33 @@ std::vector<PliedYarn> ply_patch(const Patch& patch, const PlyLayout& layout) {
         out.push_back(std::move(plied));
     }
     return out;
+}
+
+double sharpest_ply_turn(const std::vector<PliedYarn>& plies, int per_segment) {
+    require(per_segment >= 1 && per_segment <= 64,
+            "ply samples per segment must be in [1, 64]", "plies");
+    double sharpest = 0;
+    for (const PliedYarn& yarn : plies)
+        for (const BsplineFit& ply : yarn.plies) {
+            const int samples = (int(ply.control.size()) - 3) * per_segment;
+            Vec3d before = eval_uniform_bspline(ply.control, 0), chord_before{};
+            for (int i = 1; i <= samples; ++i) {
+                const Vec3d at =
+                    eval_uniform_bspline(ply.control, double(i) / per_segment);
+                const Vec3d chord = at - before;
+                if (i > 1) {
+                    const double lengths = length(chord) * length(chord_before);
+                    if (lengths > 0)
+                        sharpest =
+                            std::max(sharpest,
+                                     std::acos(std::clamp(
+                                         dot(chord, chord_before) / lengths, -1.0, 1.0)));
+                }
+                before = at;
+                chord_before = chord;
+            }
+        }
+    return sharpest;
 }
 
 }  // namespace loom::yarn

@@ -38,4 +38,14 @@ struct PliedYarn {
 /// tile with the patch.
 std::vector<PliedYarn> ply_patch(const Patch& patch, const PlyLayout& layout);
 
+/// \brief The sharpest turn of any ply of \p plies, radians: the largest angle between
+/// two consecutive chords of a ply sampled \p per_segment times per B-spline segment (32
+/// chords per turn with ply_patch()'s 8 control points per turn). A ply around a smoothly
+/// bent yarn turns little more than its helix does, 4 to 11 degrees per chord for round
+/// yarns at the default pitch; where the yarn kinks more tightly than its helix radius
+/// the offset curve folds into a cusp, which the fitted spline rounds into a sharp turn
+/// (about 40 degrees per chord at a 90-degree corner of a round yarn). Throws Error
+/// unless per_segment is in [1, 64].
+double sharpest_ply_turn(const std::vector<PliedYarn>& plies, int per_segment = 4);
+
 }  // namespace loom::yarn
