@@ -249,8 +249,16 @@ double detail::patch_energy(const Patch& p, const std::vector<std::vector<double
             touch(std::clamp((mq0 - mp0).dot(ma) / ma.squaredNorm(), 0.0, 1.0), 0, 0.5);
         });
     });
-    if (listed) listed->clear();
-    for (const std::vector<Touch>& row : touches)
+    // The list is allocated to its size and each row released once added: an initial
+    // layout's hundreds of thousands of touching pairs are then held about twice over
+    // at most, not in rows, a list grown by doubling and the solver's previous list.
+    if (listed) {
+        std::size_t total = 0;
+        for (const std::vector<Touch>& row : touches) total += row.size();
+        *listed = {};
+        listed->reserve(total);
+    }
+    for (std::vector<Touch>& row : touches) {
         for (const Touch& c : row) {
             energy += c.weight * params.contact * c.delta * c.delta * c.delta / 3;
             const V3 g = c.normal * (-c.weight * params.contact * c.delta * c.delta);
@@ -260,6 +268,8 @@ double detail::patch_energy(const Patch& p, const std::vector<std::vector<double
             add(c.b.yarn, c.b.index + 1, -g * c.t);
             if (listed) listed->push_back(c);
         }
+        std::vector<Touch>().swap(row);
+    }
     return energy;
 }
 
