@@ -127,6 +127,35 @@ TEST(GaussNewton, ReachesTheEquilibriumOfLbfgs) {
     }
 }
 
+// No step moves a node farther than the thinnest yarn's half-width (here the wefts',
+// 0.1 mm), even from a layout as violent as round warps as thick as their spacing, whose
+// crossings overlap by most of a yarn: unbounded, the first steps move nodes 0.104 mm,
+// and a direction along which the model is nearly flat would fling them across the patch.
+TEST(GaussNewton, StepsMoveNoNodeFartherThanAHalfWidth) {
+    WeaveDraft draft = builtin_draft("satin:5");
+    for (double& t : draft.warp_thickness) t = 1.0;
+    for (double& t : draft.weft_thickness) t = 0.2;
+    PatchLayout layout;
+    layout.flatness = 1;
+    const Patch start = initial_patch(draft, layout);
+    Patch before = start;
+    double largest = 0;
+    for (int n = 1; n <= 8; ++n) {
+        Patch after = start;
+        RelaxParams params;
+        params.max_iterations = n;
+        (void)relax(after, params);
+        for (std::size_t y = 0; y < after.yarns.size(); ++y)
+            for (std::size_t k = 0; k < after.yarns[y].points.size(); ++k)
+                largest = std::max(largest,
+                                   (after.yarns[y].points[k] - before.yarns[y].points[k])
+                                       .lpNorm<Eigen::Infinity>());
+        before = after;
+    }
+    EXPECT_GT(largest, 0.05);  // the yarns do move far
+    EXPECT_LE(largest, 0.1 + 1e-12);
+}
+
 // The symmetric layout of a 5-shaft satin relaxes to a saddle, with either solver: both
 // stop there (the same energy), and nudged by 1e-4 mm the patch falls to an equilibrium
 // 0.23 % lower.

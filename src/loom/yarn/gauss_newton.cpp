@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <loom/core/parallel.h>
 #include <loom/yarn/gauss_newton.h>
@@ -307,6 +308,8 @@ RelaxReport relax_gauss_newton(Patch& patch, const std::vector<std::vector<doubl
     double e = evaluate(x, at, g, touches);
     report.initial_energy = e;
     double damping = 1e-3;
+    double max_move = std::numeric_limits<double>::infinity();
+    for (const PatchYarn& y : patch.yarns) max_move = std::min(max_move, y.half_width);
     // Whole steps that lowered the energy by much more than the model said, in a row: the
     // model is too stiff (sliding contacts, whose curvature it drops), and near
     // equilibrium, from the fifth on, the contacts' exact Hessian replaces it.
@@ -316,16 +319,21 @@ RelaxReport relax_gauss_newton(Patch& patch, const std::vector<std::vector<doubl
         if (should_stop(report, g, params, stop)) break;
         const GaussNewtonHessian h(at, rest, params, touches, damping, exact);
         Eigen::VectorXd d = conjugate_gradients(h, -g, 0.05, 200, stop);
-        double slope = g.dot(d);
-        if (!(slope < 0)) {
-            d = -g;
-            slope = g.dot(d);
-        }
+        if (!(g.dot(d) < 0)) d = -g;
+        // No node moves farther in one trial than the thinnest yarn's half-width: a
+        // longer step (the raw gradient, or a direction along which the model is nearly
+        // flat) would fling nodes across the patch, where the energy says nothing useful
+        // and the contact search, its cells as wide as the longest segment, would pair
+        // every node with every other.
+        if (const double largest = d.lpNorm<Eigen::Infinity>(); largest > max_move)
+            d *= max_move / largest;
+        const double slope = g.dot(d);
         // Backtracking to sufficient decrease (Armijo, c1 = 1e-4), ten halvings at most:
         // a direction that needs more is not worth it, a damped one is tried instead.
         bool accepted = false;
         double e_new = e, step_taken = 0;
         for (double step = 1; step > 1e-3 && !accepted; step *= 0.5) {
+            if (stop && stop->load(std::memory_order_relaxed)) break;
             x_new = x + step * d;
             e_new = evaluate(x_new, trial, g_new, trial_touches);
             // Below the energy's rounding, Hager and Zhang's (2005) approximate Wolfe

@@ -79,7 +79,8 @@ private:
 /// (H + mu D) d = -g by conjugate gradients preconditioned yarn by yarn (H the
 /// GaussNewtonHessian, D its diagonal, mu a damping raised where a step must be cut and
 /// lowered where it is taken whole; the conjugate gradients stop at a direction of
-/// negative curvature) and backtracks along d until the energy decreases enough
+/// negative curvature), shortens d so that no node moves farther than the thinnest
+/// yarn's half-width, and backtracks along it until the energy decreases enough
 /// (Armijo). Once five whole steps in a row have lowered the energy by over 1.5 times
 /// what the model predicted (it is too stiff: the contacts' dropped curvature) and the
 /// largest force is below 0.1 k_s, the contacts' exact Hessian is used: the terminal
