@@ -190,5 +190,19 @@ TEST(Plies, PeriodicPliesAndSplinesTile) {
                     0, 1e-9);
 }
 
+// Points bunched at the start of a long period leave most control points free: the
+// normal equations are singular there, and the fit still passes near every point, with
+// finite control points (the sparse factorisation gives way to a pivoting dense one).
+TEST(Plies, PeriodicFitWithFreeControlPointsStaysFinite) {
+    const Vec3d period(0, 10, 0);
+    std::vector<Vec3d> points;
+    for (int i = 0; i < 12; ++i)
+        points.emplace_back(0.01 * std::sin(0.7 * i), 0.02 * i, 0.01 * std::cos(0.5 * i));
+    const BsplineFit fit = fit_periodic_bspline(points, period, 12);
+    for (const Vec3d& c : fit.control)
+        EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z));
+    EXPECT_LT(fit.max_error, 0.01);
+}
+
 }  // namespace
 }  // namespace loom::yarn

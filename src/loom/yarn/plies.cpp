@@ -1,4 +1,6 @@
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
 
@@ -108,6 +110,39 @@ void measure(BsplineFit& fit, std::span<const Vec3d> points,
     fit.rms_error = std::sqrt(sq / double(points.size()));
 }
 
+/// The normal equations of a B-spline fit, built sparse: each point weighs four
+/// neighbouring control points, so the matrix is banded (a periodic fit wraps the band
+/// round its corners).
+class NormalEquations {
+public:
+    explicit NormalEquations(int n) : m_n(n), m_rhs(Eigen::MatrixXd::Zero(n, 3)) {}
+
+    void add(int row, int col, double value) { m_entries.emplace_back(row, col, value); }
+    void add_rhs(int row, const Vec3d& v) {
+        m_rhs(row, 0) += v.x;
+        m_rhs(row, 1) += v.y;
+        m_rhs(row, 2) += v.z;
+    }
+
+    /// The least-squares control points: sparse LDL^T, linear in the control points (a
+    /// dense factorisation, cubic, took seconds for the 400 control points of each ply
+    /// of a 100-crossing patch); a dense pivoting one where the sparse one meets a
+    /// control point the points leave free.
+    Eigen::MatrixXd solve() const {
+        Eigen::SparseMatrix<double> a(m_n, m_n);
+        a.setFromTriplets(m_entries.begin(), m_entries.end());
+        const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(a);
+        if (ldlt.info() == Eigen::Success && (ldlt.vectorD().array() > 0).all())
+            return ldlt.solve(m_rhs);
+        return Eigen::MatrixXd(a).ldlt().solve(m_rhs);
+    }
+
+private:
+    int m_n;
+    std::vector<Eigen::Triplet<double>> m_entries;
+    Eigen::MatrixXd m_rhs;
+};
+
 }  // namespace
 
 VertexFrames periodic_frames(std::span<const Vec3d> points, const Vec3d& period,
@@ -186,8 +221,7 @@ BsplineFit fit_periodic_bspline(std::span<const Vec3d> points, const Vec3d& peri
         total += length(next - points[i]);
     }
     for (double& x : u) x *= n / total;
-    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(n, n),
-                    rhs = Eigen::MatrixXd::Zero(n, 3);
+    NormalEquations normal(n);
     for (std::size_t i = 0; i < points.size(); ++i) {
         const int seg = std::clamp(int(std::floor(u[i])), 0, n - 1);
         std::array<double, 4> b = bspline_basis(u[i] - seg);
@@ -202,13 +236,11 @@ BsplineFit fit_periodic_bspline(std::span<const Vec3d> points, const Vec3d& peri
         Vec3d target = points[i];
         for (int a = 0; a < 4; ++a) target = target - period * (b[a] * shift[a]);
         for (int a = 0; a < 4; ++a) {
-            for (int c = 0; c < 4; ++c) normal(idx[a], idx[c]) += b[a] * b[c];
-            rhs(idx[a], 0) += b[a] * target.x;
-            rhs(idx[a], 1) += b[a] * target.y;
-            rhs(idx[a], 2) += b[a] * target.z;
+            for (int c = 0; c < 4; ++c) normal.add(idx[a], idx[c], b[a] * b[c]);
+            normal.add_rhs(idx[a], target * b[a]);
         }
     }
-    Eigen::MatrixXd x = normal.ldlt().solve(rhs);
+    const Eigen::MatrixXd x = normal.solve();
     BsplineFit fit;
     // Renderers' form: c_{-1}, c_0, ..., c_{n+1}: segment j (u in [j, j+1]) is control
     // points j..j+3 of this list.
@@ -246,16 +278,13 @@ BsplineFit fit_uniform_bspline(std::span<const Vec3d> points, int n_control) {
     require(u.back() > 0, "the points are all equal", "B-spline fit");
     for (double& x : u) x *= segments / u.back();
 
-    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(n_control, n_control);
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_control, 3);
+    NormalEquations normal(n_control);
     for (std::size_t i = 0; i < points.size(); ++i) {
         int seg = std::clamp(int(std::floor(u[i])), 0, segments - 1);
         std::array<double, 4> b = bspline_basis(u[i] - seg);
         for (int a = 0; a < 4; ++a) {
-            for (int c = 0; c < 4; ++c) normal(seg + a, seg + c) += b[a] * b[c];
-            rhs(seg + a, 0) += b[a] * points[i].x;
-            rhs(seg + a, 1) += b[a] * points[i].y;
-            rhs(seg + a, 2) += b[a] * points[i].z;
+            for (int c = 0; c < 4; ++c) normal.add(seg + a, seg + c, b[a] * b[c]);
+            normal.add_rhs(seg + a, points[i] * b[a]);
         }
     }
     // A light second-difference penalty, relative to the data weight per control point.
@@ -264,9 +293,9 @@ BsplineFit fit_uniform_bspline(std::span<const Vec3d> points, int n_control) {
         const int idx[3] = {j - 1, j, j + 1};
         const double w[3] = {1, -2, 1};
         for (int a = 0; a < 3; ++a)
-            for (int c = 0; c < 3; ++c) normal(idx[a], idx[c]) += lambda * w[a] * w[c];
+            for (int c = 0; c < 3; ++c) normal.add(idx[a], idx[c], lambda * w[a] * w[c]);
     }
-    Eigen::MatrixXd x = normal.ldlt().solve(rhs);
+    const Eigen::MatrixXd x = normal.solve();
 
     BsplineFit fit;
     fit.control.resize(std::size_t(n_control));
