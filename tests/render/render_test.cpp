@@ -294,7 +294,7 @@ class HairFurnace : public testing::TestWithParam<float> {};
 TEST_P(HairFurnace, NonAbsorbingFibersRenderToTheEnvironment) {
     const bool thin = GetParam() < 0.01f;
     Scene s = hair_scene(GetParam(), thin ? 20000 : 1500, white_chiang());
-    s.spp = thin ? 64 : 128;  // the mean's noise: about 0.006 either way
+    s.spp = 128;  // the mean's noise: about 0.006 (thin) and 0.004 (thick)
     RenderResult r = render(s, {.seed = 7, .progress = false});
     // Over the pixels that see fibers (the background is exactly 1): the mean is 1
     // within 4 sigma of noise, and almost every pixel is within 0.3 of it (per-pixel

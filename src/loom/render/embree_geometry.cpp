@@ -13,6 +13,26 @@ void report_embree_error(void*, RTCError code, const char* message) {
     spdlog::error("embree: error {}: {}", int(code), message ? message : "");
 }
 
+/// Rejects the hits on a curve's inside (the ray and the outward normal pointing the same
+/// way): a ray that starts inside a fiber passes out through it.
+void cull_backfaces(const RTCFilterFunctionNArguments* args) {
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const float facing =
+            RTCRayN_dir_x(args->ray, args->N, i) * RTCHitN_Ng_x(args->hit, args->N, i)
+            + RTCRayN_dir_y(args->ray, args->N, i) * RTCHitN_Ng_y(args->hit, args->N, i)
+            + RTCRayN_dir_z(args->ray, args->N, i) * RTCHitN_Ng_z(args->hit, args->N, i);
+        if (facing > 0) args->valid[i] = 0;
+    }
+}
+
+/// Round curves are seen from outside only (Mitsuba 3 builds Embree with curve back-face
+/// culling for the same reason; hit_point.h's spawn_origin relies on it).
+void see_from_outside(RTCGeometry g) {
+    rtcSetGeometryIntersectFilterFunction(g, cull_backfaces);
+    rtcSetGeometryOccludedFilterFunction(g, cull_backfaces);
+}
+
 }  // namespace
 
 RTCDevice new_embree_device() {
@@ -57,6 +77,7 @@ RTCGeometry linear_geometry(RTCDevice device, const CurveSet& curves) {
         rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT,
                                 sizeof(std::uint32_t), starts.size()));
     std::copy(starts.begin(), starts.end(), idx);
+    see_from_outside(g);
     return g;
 }
 
@@ -89,6 +110,7 @@ RTCGeometry bspline_geometry(RTCDevice device, const CurveSet& curves) {
             for (int c = 0; c < 4; ++c)
                 v[16 * j + 4 * std::size_t(k) + std::size_t(c)] = pieces[j](k, c);
     }
+    see_from_outside(g);
     return g;
 }
 

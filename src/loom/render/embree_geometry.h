@@ -13,9 +13,12 @@ namespace loom::render {
 RTCDevice new_embree_device();
 
 RTCGeometry mesh_geometry(RTCDevice device, const TriangleMesh& mesh);
+/// Round linear segments; like the B-splines, hit from outside only: hits whose normal
+/// faces along the ray are filtered out, so a ray from inside a fiber leaves it unseen.
 RTCGeometry linear_geometry(RTCDevice device, const CurveSet& curves);
 /// Round B-splines, every segment split into split_count() exact pieces with their own
-/// four control points (so pieces are independent Embree primitives).
+/// four control points (so pieces are independent Embree primitives); hit from outside
+/// only.
 RTCGeometry bspline_geometry(RTCDevice device, const CurveSet& curves);
 RTCGeometry sphere_geometry(RTCDevice device, const Sphere& sphere);
 

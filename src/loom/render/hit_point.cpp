@@ -64,18 +64,14 @@ Point3f spawn_origin(const HitPoint& v, const Vec3f& w) {
         1e-5f * std::max({1.0f, std::abs(v.p.x), std::abs(v.p.y), std::abs(v.p.z)});
     const float wn = dot(w, v.ng);
     if (!v.shading.fiber) return v.p + v.ng * (wn >= 0 ? scale : -scale);
-    // Off the fiber by a hundredth of the radius (Embree's round-curve hits are accurate
-    // to a small fraction of it) plus a few float steps of the position.
-    const float eps = 0.01f * v.radius + 0.1f * scale;
-    if (wn >= 0) return v.p + v.ng * eps;
-    // Into the fiber: out at the far wall of the local cylinder, s = 2 r (-n . w) /
-    // |w_perp|^2 on, then off that wall along its own outward normal (a grazing ray's
-    // chord is tiny, and an offset along w alone would leave it on the surface).
-    const Vec3f t = v.shading.frame.x;
-    const Vec3f w_perp = w - t * dot(w, t);
-    const float chord = -2 * v.radius * wn / std::max(1e-8f, length_squared(w_perp));
-    const Vec3f exit_normal = normalize(v.ng * v.radius + w_perp * chord);
-    return v.p + w * chord + exit_normal * eps;
+    // Outwards, off the fiber by a hundredth of the radius plus a few float steps of the
+    // position; the rest of Embree's error on thin round curves (up to a few percent of
+    // the radius) is harmless there, as a ray that starts inside passes out unseen
+    // (curves are hit from outside only). Inwards (TT, a shadow ray to the far side), a
+    // tenth of the radius in, so that the ray surely starts inside and crosses the fiber
+    // unseen.
+    if (wn >= 0) return v.p + v.ng * (0.01f * v.radius + 0.1f * scale);
+    return v.p - v.ng * (0.1f * v.radius + 0.1f * scale);
 }
 
 }  // namespace loom::render

@@ -29,10 +29,12 @@ HitPoint fiber_hit_point(const Point3f& p, const Vec3f& ng, const Vec3f& tangent
 
 /// \brief Where a ray leaving \p v along \p w starts so that it does not hit v's own
 /// surface again: off a surface by 1e-5 of the position's magnitude on w's side; off a
-/// fiber by 0.01 radius, or, for a ray into the fiber (TT, a shadow ray to the far side),
-/// as far off its far wall, where the ray leaves the local cylinder a chord of
-/// 2 r (-n . w) / |w_perp|^2 on. (Embree's round curves have no self-intersection
-/// avoidance, and no offset along the normal gets a ray through a thin fiber.)
+/// fiber by 0.01 radius on w's side, so that a ray into the fiber (TT, a shadow ray to
+/// the far side) starts just inside it and passes out unseen (curves are hit from
+/// outside only, embree_geometry.h), continuing from the point where the fiber's
+/// far-field BCSDF scattered it, as in Mitsuba 3. (Embree's round curves have no
+/// self-intersection avoidance, and no offset along the normal gets a ray through a thin
+/// fiber.)
 Point3f spawn_origin(const HitPoint& v, const Vec3f& w);
 
 }  // namespace loom::render
