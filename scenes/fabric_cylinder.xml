@@ -6,9 +6,9 @@
      current one, so a patch of your own is given by its absolute path:
        build/loom weave --pattern plain --out plain.json
        build/loom render scenes/fabric_cylinder.xml -D patch=$PWD/plain.json --out cloth.exr
-     patch_u / patch_v: the UV extent of one patch, its lattice (a along the weft, b
-     along the warp, in mm) over the circumference 2 pi 30 mm and the height 80 mm: the
-     defaults fit `loom weave`'s 2 mm plain repeat;
+     The patch lies on the cylinder at its own size in mm (its lattice, a along the
+     weft, b along the warp): a patch woven at a real density (`loom weave --density`)
+     gives a cloth of that density;
      yarns: the file defining the fiber bsdfs `warp` and `weft` (fabric_yarns.xml: the
      thread BCSDF; any file with those two ids, e.g. plies of Chiang `hair`);
      thread: the loom.thread/1 file of both yarns; warp_sigma / weft_sigma: the yarns'
@@ -23,8 +23,6 @@
     <default name="patch" value="plain_patch.json"/>
     <default name="yarns" value="fabric_yarns.xml"/>
     <default name="thread" value="thread_sim3d.json"/>
-    <default name="patch_u" value="0.0106103"/>
-    <default name="patch_v" value="0.025"/>
     <default name="warp_sigma" value="0.28"/>
     <default name="weft_sigma" value="0.28"/>
     <default name="alpha_scale" value="1"/>
@@ -67,8 +65,6 @@
         <float name="radius" value="30"/>
         <bsdf type="fabric">
             <string name="filename" value="$patch"/>
-            <float name="patch_u" value="$patch_u"/>
-            <float name="patch_v" value="$patch_v"/>
             <float name="height_scale" value="$height_scale"/>
             <ref name="warp" id="warp"/>
             <ref name="weft" id="weft"/>

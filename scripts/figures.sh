@@ -134,17 +134,15 @@ fabric() {
     "${plot[@]}" compare docs/figures/fabric_fig11.png "$out/fig11_two_scale.pfm" \
         "$out/fig11_brute_force.pfm" --report docs/figures/fabric_fig11.txt
 
-    # Patches: the repeat of each pattern, flattened yarns; the cylinder is 2 pi 30 mm
-    # around and 80 mm tall, so one patch of a x b mm spans a / 188.5 in u, b / 80 in v.
+    # Patches: the repeat of each pattern, flattened yarns, woven at 30 threads per cm (a
+    # cotton or rayon plain weave's density); each lies on the cylinder at its own size.
     local cylinders=()
     for pattern in plain twill:2/1 satin:5; do
         local name=${pattern%%:*}
-        "$loom" weave --pattern "$pattern" --flatness 0.6 --out "$out/$name.json" -q
-        local a b
-        read -r a b < <("$python" -c "import json,sys; l=json.load(open(sys.argv[1]))['lattice']; print(l['a'][0]/(2*3.141592653589793*30), l['b'][1]/80)" "$out/$name.json")
+        "$loom" weave --pattern "$pattern" --flatness 0.6 --density 30 --out "$out/$name.json" -q
         echo "figures: cloth on a cylinder, $pattern"
         render scenes/fabric_cylinder.xml -D spp=$spp -D patch="$PWD/$out/$name.json" \
-            -D patch_u="$a" -D patch_v="$b" -D warp_sigma=0.05,0.3,0.6 -D weft_sigma=0.05,0.3,0.6 \
+            -D warp_sigma=0.05,0.3,0.6 -D weft_sigma=0.05,0.3,0.6 \
             --out "$out/cylinder_$name.pfm"
         cylinders+=("$out/cylinder_$name.pfm")
     done
@@ -154,11 +152,10 @@ fabric() {
 
     echo "figures: Fig. 12, longitudinal roughness x yarn amplitude (satin)"
     local sweep=() patch="$PWD/$out/satin.json"
-    read -r a b < <("$python" -c "import json,sys; l=json.load(open(sys.argv[1]))['lattice']; print(l['a'][0]/(2*3.141592653589793*30), l['b'][1]/80)" "$patch")
     for height in 0.5 1 2; do
         for alpha in 0.5 1 2; do
             render scenes/fabric_cylinder.xml -D spp=$((spp / 2)) -D res=256 -D patch="$patch" \
-                -D patch_u="$a" -D patch_v="$b" -D alpha_scale=$alpha -D height_scale=$height \
+                -D alpha_scale=$alpha -D height_scale=$height \
                 -D warp_sigma=0.05,0.3,0.6 -D weft_sigma=0.05,0.3,0.6 \
                 --out "$out/fig12_h${height}_a${alpha}.pfm"
             sweep+=("$out/fig12_h${height}_a${alpha}.pfm")
@@ -171,9 +168,8 @@ fabric() {
 
     echo "figures: Fig. 13, a two-coloured plain weave"
     local plain="$PWD/$out/plain.json"
-    read -r a b < <("$python" -c "import json,sys; l=json.load(open(sys.argv[1]))['lattice']; print(l['a'][0]/(2*3.141592653589793*30), l['b'][1]/80)" "$plain")
-    render scenes/fabric_cylinder.xml -D spp=$spp -D patch="$plain" -D patch_u="$a" \
-        -D patch_v="$b" -D warp_sigma=0.05,0.9,0.4 -D weft_sigma=0.9,0.5,0.05 \
+    render scenes/fabric_cylinder.xml -D spp=$spp -D patch="$plain" \
+        -D warp_sigma=0.05,0.9,0.4 -D weft_sigma=0.9,0.5,0.05 \
         --out "$out/fig13_plain.pfm"
     "${plot[@]}" sheet docs/figures/fabric_fig13.png "$out/fig13_plain.pfm" --cols 1 \
         --title "Two-coloured plain weave (pink warp, blue weft)"

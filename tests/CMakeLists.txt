@@ -49,7 +49,8 @@ loom_test_suite(yarn_slow_tests LABEL slow
     LIBS loom_yarn)
 
 loom_test_suite(yarn_tests LABEL fast
-    SOURCES yarn/contact_grid_test.cpp yarn/gauss_newton_test.cpp yarn/plies_test.cpp
+    SOURCES yarn/contact_grid_test.cpp yarn/cover_test.cpp yarn/gauss_newton_test.cpp
+            yarn/plies_test.cpp
             yarn/relax_test.cpp
             yarn/weave_draft_test.cpp
             yarn/weave_test.cpp

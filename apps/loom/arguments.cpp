@@ -70,6 +70,20 @@ RGB parse_rgb(const std::string& text, const std::string& flag) {
     return v.size() == 1 ? RGB(Float(v[0])) : RGB(Float(v[0]), Float(v[1]), Float(v[2]));
 }
 
+yarn::Density parse_density(const std::string& text) {
+    const std::vector<double> v = parse_list(text, "--density");
+    require(v.size() == 1 || v.size() == 2,
+            fmt::format("expected threads per cm, or ENDS,PICKS per cm, got '{}'", text),
+            "--density");
+    const yarn::Density d{v[0], v.back()};
+    for (double per_cm : {d.ends, d.picks})
+        require(per_cm >= 0.1 && per_cm <= 1000,
+                fmt::format("a density of {:g} threads per cm is outside [0.1, 1000]",
+                            per_cm),
+                "--density");
+    return d;
+}
+
 CLI::Validator finite_number() {
     return CLI::Validator(
         [](std::string& text) -> std::string {

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include <loom/math/spectrum.h>
+#include <loom/yarn/weave_draft.h>
 
 namespace loom::app {
 
@@ -17,6 +18,10 @@ std::vector<double> parse_list(const std::string& text, const std::string& flag)
 
 /// One value (grey) or R,G,B.
 RGB parse_rgb(const std::string& text, const std::string& flag);
+
+/// "N" (ends and picks alike) or "ENDS,PICKS": threads per cm, each in [0.1, 1000];
+/// throws Error naming --density otherwise.
+yarn::Density parse_density(const std::string& text);
 
 /// \brief CLI11 check for a real-valued option: a finite number. NaN, infinities and
 /// values beyond double's range are refused (the library checks the value's own range).

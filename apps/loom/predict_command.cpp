@@ -21,6 +21,7 @@
 #include <loom/io/schemas/patch_json.h>
 #include <loom/predict/predict.h>
 
+#include "arguments.h"
 #include "cloth_outputs.h"
 #include "commands.h"
 #include "inversion_outputs.h"
@@ -33,7 +34,8 @@ namespace fs = std::filesystem;
 
 struct PredictArgs {
     std::string capture, out = "out/predict", pattern = "plain", synthesize,
-                         reference_yarns;
+                         reference_yarns, density = "30";
+    double thickness = 0.9;
     int spp = 64, res = 256, photo_size = 128;
     bool chiang = false;
     ModelArgs model;
@@ -153,6 +155,8 @@ void run(const PredictArgs& a) {
                                       : fs::path(a.capture);
     predict::PredictOptions options;
     options.pattern = a.pattern;
+    options.density = parse_density(a.density);
+    options.thickness = a.thickness;
     options.cylinder.res = a.res;
     options.cylinder.spp = a.spp;
     // The yarns the photos really show, to weave beside the predicted ones: the option's,
@@ -171,8 +175,11 @@ void run(const PredictArgs& a) {
     const fs::path out(a.out);
     make_output_directory(out);
     Timer total;
-    nlohmann::ordered_json report = {{"capture", capture_path.string()},
-                                     {"pattern", a.pattern}};
+    nlohmann::ordered_json report = {
+        {"capture", capture_path.string()},
+        {"pattern", a.pattern},
+        {"density_per_cm", {options.density.ends, options.density.picks}},
+        {"thickness", a.thickness}};
     const inverse::Capture capture = io::read_capture_file(capture_path);
     // The views held out: the option's, or heldout.json beside the capture.
     ModelArgs model = a.model;
@@ -249,6 +256,15 @@ void add_predict_command(CLI::App& app) {
                     "Capture (loom.capture/1); default: scenes/capture/capture.json");
     cmd->add_option("--out", a->out, "Output directory")->capture_default_str();
     cmd->add_option("--pattern", a->pattern, "Weave: plain, twill:2/1, satin:5, ...")
+        ->capture_default_str();
+    cmd->add_option("--density", a->density,
+                    "The cloth's threads per cm, N or ENDS,PICKS (cotton and rayon plain "
+                    "weaves 15-40, silk 60-150)")
+        ->capture_default_str();
+    cmd->add_option("--thickness", a->thickness,
+                    "Threads this many times as thick as their spacing (near 1: a closed "
+                    "cloth)")
+        ->check(finite_number())
         ->capture_default_str();
     cmd->add_option("--spp", a->spp, "Samples per pixel of the fabric render")
         ->capture_default_str();

@@ -16,6 +16,7 @@
 #include <loom/io/formats/patch_export.h>
 #include <loom/io/formats/wif_file.h>
 #include <loom/io/schemas/patch_json.h>
+#include <loom/yarn/cover.h>
 #include <loom/yarn/weave.h>
 
 #include "arguments.h"
@@ -28,10 +29,11 @@ namespace loom::app {
 namespace {
 
 struct WeaveArgs {
-    std::string pattern, out, curves, obj, plot, solver = "gauss-newton";
+    std::string pattern, out, curves, obj, plot, solver = "gauss-newton", density;
     yarn::PatchLayout layout;
     yarn::RelaxParams relax;
     yarn::PlyLayout plies;
+    double thickness = 0;
     bool no_relax = false;
 };
 
@@ -55,6 +57,8 @@ void run(WeaveArgs& a) {
     a.relax.validate();
     a.plies.validate();
     const yarn::WeaveDraft full = load_draft(a.pattern);
+    const yarn::Density asked =
+        a.density.empty() ? yarn::Density{} : parse_density(a.density);
     const yarn::Weave woven = [&] {
         InterruptGuard interrupt;
         // A long relaxation says where it is every two seconds.
@@ -68,6 +72,8 @@ void run(WeaveArgs& a) {
                 step.iteration, step.energy, step.residual, last);
         };
         return yarn::weave(full, {.layout = a.layout,
+                                  .density = asked,
+                                  .thickness = a.thickness,
                                   .relax = a.relax,
                                   .plies = a.plies,
                                   .relax_patch = !a.no_relax,
@@ -113,6 +119,14 @@ void run(WeaveArgs& a) {
             report.iterations, report.converged ? "" : " (not converged)");
     if (!woven.complete)
         spdlog::warn("interrupted: writing the patch as relaxed so far (not converged)");
+    const yarn::Density density = yarn::density(draft);
+    // Cover: what a viewer sees of the cloth from above (1: closed, no light through),
+    // on a grid of 64 points per thread spacing, at most 4 million.
+    const double cover = yarn::cover_factor(
+        patch, std::min(6.4 * std::min(density.ends, density.picks),
+                        std::sqrt(4e6 / (patch.lattice_a.x() * patch.lattice_b.y()))));
+    spdlog::info("{:g} ends x {:g} picks per cm; cover factor {:.3f}", density.ends,
+                 density.picks, cover);
     const double clearance = yarn::min_clearance(patch);
     if (clearance < 0.99)
         spdlog::warn("yarn centerlines come within {:.3f} of their half-width sums",
@@ -140,6 +154,9 @@ void run(WeaveArgs& a) {
         {"repeat", {repeat.ends, repeat.picks}},
         {"ends", a.layout.ends > 0 ? a.layout.ends : draft.ends},
         {"picks", a.layout.picks > 0 ? a.layout.picks : draft.picks},
+        {"density_per_cm", {density.ends, density.picks}},
+        {"thickness", a.thickness},
+        {"cover_factor", cover},
         {"nodes_per_crossing", a.layout.nodes_per_crossing},
         {"crimp", a.layout.crimp},
         {"flatness", a.layout.flatness},
@@ -177,6 +194,14 @@ void add_weave_command(CLI::App& app) {
     cmd->add_option("--pattern", a->pattern,
                     "plain, basket[:N], twill:U/D[:z|s], satin:N[:MOVE], or a .wif file")
         ->required();
+    cmd->add_option("--density", a->density,
+                    "Threads per cm, N or ENDS,PICKS (default: the draft's spacing; the "
+                    "built-ins' is 10)");
+    cmd->add_option("--thickness", a->thickness,
+                    "Every thread this many times as thick as its spacing, in [0.05, "
+                    "1.5] (default: the draft's; the built-ins' 0.5; near 1 closes the "
+                    "cloth)")
+        ->check(finite_number());
     cmd->add_option("--ends", a->layout.ends,
                     "Warp yarns in the patch, a multiple of the repeat's (default: the "
                     "repeat)")

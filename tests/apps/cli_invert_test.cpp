@@ -114,4 +114,13 @@ TEST_F(InvertCli, PredictRefusesBadReferenceYarnsBeforeInverting) {
     EXPECT_FALSE(std::filesystem::exists(dir / "p" / "thread.json"));
 }
 
+// So are the cloth's density and thread thickness.
+TEST_F(InvertCli, PredictRefusesABadClothBeforeInverting) {
+    const std::string out = " -q --out " + (dir / "p").string();
+    expect_one_line_error(run_loom("predict --density 0" + out), "--density");
+    expect_one_line_error(run_loom("predict --density 30,2000" + out), "--density");
+    expect_one_line_error(run_loom("predict --thickness 3" + out), "--thickness");
+    EXPECT_FALSE(std::filesystem::exists(dir / "p" / "thread.json"));
+}
+
 }  // namespace

@@ -221,6 +221,28 @@ TEST(Cli, WeaveWritesAPatchMitsubaCurvesAndAnObj) {
     std::filesystem::remove_all(dir);
 }
 
+// --density weaves at a sett: the patch's lattice is its threads at 10 / density mm, and
+// the params say so with the cover factor (the built-ins' threads are half their
+// spacing: about 0.75 for plain).
+TEST(Cli, WeaveAtADensityReportsItAndItsCover) {
+    const auto dir = std::filesystem::temp_directory_path()
+                     / ("loom_cli_density_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string json = (dir / "p.json").string();
+    CliRun r = run("weave --pattern twill:2/1 --density 40,25 --out " + json);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("40 ends x 25 picks per cm; cover factor"), std::string::npos)
+        << r.err;
+    const auto j = nlohmann::json::parse(std::ifstream(json));
+    EXPECT_DOUBLE_EQ(j["lattice"]["a"][0].get<double>(), 3 * 0.25);
+    EXPECT_DOUBLE_EQ(j["lattice"]["b"][1].get<double>(), 3 * 0.4);
+    EXPECT_DOUBLE_EQ(j["params"]["density_per_cm"][0].get<double>(), 40);
+    EXPECT_DOUBLE_EQ(j["params"]["density_per_cm"][1].get<double>(), 25);
+    EXPECT_NEAR(j["params"]["cover_factor"].get<double>(), 0.75, 0.03);
+    EXPECT_TRUE(j["relaxation"]["converged"].get<bool>());
+    std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, WeaveBadInputGivesOneLineAndExitCode2) {
     expect_one_line_error(run("weave --pattern twill:2"), "twill");
     expect_one_line_error(run("weave --pattern /no/such/draft.wif"),
@@ -228,6 +250,12 @@ TEST(Cli, WeaveBadInputGivesOneLineAndExitCode2) {
     expect_one_line_error(run("weave --pattern plain --contraction 0.1"), "contraction");
     expect_one_line_error(run("weave --pattern plain --ends 100000"), "512");
     expect_one_line_error(run("weave --pattern plain --plies 0"), "plies");
+    expect_one_line_error(run("weave --pattern plain --density 0"), "--density");
+    expect_one_line_error(run("weave --pattern plain --density 30,nan"), "--density");
+    expect_one_line_error(run("weave --pattern plain --density 30,20,10"), "--density");
+    expect_one_line_error(run("weave --pattern plain --density 5000"), "1000");
+    expect_one_line_error(run("weave --pattern plain --thickness 2"), "--thickness");
+    expect_one_line_error(run("weave --pattern plain --thickness nan"), "--thickness");
     const auto wif = std::filesystem::temp_directory_path()
                      / ("loom_cli_bad_" + std::to_string(::getpid()) + ".wif");
     std::ofstream(wif) << "[WIF]\nVersion=1.1\n[THREADING]\n1=1\nthis line is broken\n";

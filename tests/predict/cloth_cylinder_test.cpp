@@ -53,15 +53,12 @@ struct Twins {
             dir.write("thread.json", io::thread_to_json(thread, {}).dump(2) + "\n");
         const std::string sigma = fmt::format("{}, {}, {}", thread.sigma_a[0],
                                               thread.sigma_a[1], thread.sigma_a[2]);
-        defines = {
-            {"patch", patch.string()},
-            {"thread", thread_file.string()},
-            {"patch_u", fmt::format("{}", weave.patch.lattice_a.x() / (2 * Pi * 30.0))},
-            {"patch_v", fmt::format("{}", weave.patch.lattice_b.y() / 80.0)},
-            {"warp_sigma", sigma},
-            {"weft_sigma", sigma},
-            {"spp", std::to_string(cylinder.spp)},
-            {"res", std::to_string(cylinder.res)}};
+        defines = {{"patch", patch.string()},
+                   {"thread", thread_file.string()},
+                   {"warp_sigma", sigma},
+                   {"weft_sigma", sigma},
+                   {"spp", std::to_string(cylinder.spp)},
+                   {"res", std::to_string(cylinder.res)}};
     }
 
     render::Scene values(const render::Material& warp,
@@ -143,6 +140,19 @@ TEST(ClothCylinder, IsTheSceneFileBitForBit) {
 }
 
 // The reference yarns read from a yarns file are the ones the scene file includes.
+// One patch lies on the cylinder at its own size: its lattice in mm of the 64-sided
+// tube's circumference (0.04 % short of 2 pi r) and of its height.
+TEST(ClothCylinder, ThePatchLiesAtItsOwnSize) {
+    const Twins t;
+    const render::FabricDesc f =
+        cylinder_fabric(t.cylinder, t.weave.patch, t.weave.plies);
+    const double around = 2 * Pi * t.cylinder.radius;
+    EXPECT_NEAR(f.patch_u * around, t.weave.patch.lattice_a.x(),
+                1e-3 * t.weave.patch.lattice_a.x());
+    EXPECT_GT(f.patch_u * around, t.weave.patch.lattice_a.x());  // chords are shorter
+    EXPECT_NEAR(f.patch_v * t.cylinder.height, t.weave.patch.lattice_b.y(), 1e-5);
+}
+
 TEST(ClothCylinder, ReferenceYarnsAreTheIncludedOnes) {
     const Twins t;
     const fs::path yarns = k_scenes / "capture" / "truth_yarns.xml";

@@ -1,7 +1,6 @@
 #include <Eigen/Geometry>
 #include <numbers>
 
-#include <loom/math/scalar.h>
 #include <loom/predict/cloth_cylinder.h>
 #include <loom/render/camera.h>
 #include <loom/render/mesh_primitives.h>
@@ -34,14 +33,22 @@ Eigen::Matrix4d light_to_world(const ClothCylinder& c) {
     return translate * m;
 }
 
+/// The cylinder's open tube, in the scene.
+render::TriangleMesh cloth_tube(const ClothCylinder& c) {
+    render::TriangleMesh tube = render::unit_tube();
+    render::transform_mesh(
+        render::cylinder_frame({0, 0, -c.height / 2}, {0, 0, c.height / 2}, c.radius),
+        tube);
+    return tube;
+}
+
 }  // namespace
 
 render::FabricDesc cylinder_fabric(const ClothCylinder& cylinder,
                                    const yarn::Patch& patch,
                                    const std::vector<yarn::PliedYarn>& plies) {
     render::FabricDesc f = render::fabric_from_patch(patch, plies);
-    f.patch_u = float(patch.lattice_a.x() / (2 * Pi * cylinder.radius));
-    f.patch_v = float(patch.lattice_b.y() / cylinder.height);
+    render::size_on(f, render::uv_scale(cloth_tube(cylinder)));
     return f;
 }
 
@@ -60,12 +67,7 @@ render::Scene cloth_scene(const ClothCylinder& c, render::FabricDesc fabric,
     render::transform_mesh(light_to_world(c), light);
     s.shapes.push_back({std::move(light), 0, RGB(c.light_radiance)});
     // The cloth: the cylinder carrying the fabric (its own material the warp's).
-    render::TriangleMesh tube = render::unit_tube();
-    const Eigen::Matrix4d world = Eigen::Matrix4d::Identity();
-    render::transform_mesh(world
-                               * render::cylinder_frame({0, 0, -c.height / 2},
-                                                        {0, 0, c.height / 2}, c.radius),
-                           tube);
+    render::TriangleMesh tube = cloth_tube(c);
     fabric.warp_material = 1;
     fabric.weft_material = 2;
     s.fabrics.push_back(std::move(fabric));

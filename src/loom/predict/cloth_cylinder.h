@@ -27,9 +27,10 @@ struct ClothCylinder {
     float light_radiance = 200, sky_radiance = 0.03f;
 };
 
-/// \brief The fabric of a woven patch (render::fabric_from_patch, height scale 1) sized
-/// for \p cylinder: one patch spans its lattice in mm of the circumference (u) and of the
-/// height (v). Materials are left at their defaults.
+/// \brief The fabric of a woven patch (render::fabric_from_patch, height scale 1) at its
+/// own size on \p cylinder: one patch spans its lattice in mm of the tube's circumference
+/// (u) and height (v), render::size_on the tube's UV scale, as the scene file's `fabric`
+/// without patch_u and patch_v. Materials are left at their defaults.
 render::FabricDesc cylinder_fabric(const ClothCylinder& cylinder,
                                    const yarn::Patch& patch,
                                    const std::vector<yarn::PliedYarn>& plies);

@@ -61,6 +61,9 @@ Prediction predict(const inverse::Capture& capture, const PredictOptions& option
     };
     const std::atomic<bool>* stop = options.invert.stop;
     const yarn::WeaveDraft draft = yarn::builtin_draft(options.pattern);
+    // The cloth's settings are checked before the minutes of the inversion.
+    yarn::at_density(draft, options.density);
+    if (options.thickness != 0) yarn::with_thickness(draft, options.thickness);
     Prediction p;
 
     // 1. The thread from its photos.
@@ -73,7 +76,8 @@ Prediction predict(const inverse::Capture& capture, const PredictOptions& option
     // 2. The fabric.
     timer.restart();
     yarn::WeaveOptions weave;
-    weave.layout.flatness = 0.6;
+    weave.density = options.density;
+    weave.thickness = options.thickness;
     weave.stop = stop;
     p.weave = yarn::weave(draft, weave);
     p.weave_seconds = timer.seconds();

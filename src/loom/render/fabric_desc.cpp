@@ -1,3 +1,6 @@
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -58,6 +61,50 @@ CurveSet tiled(const CurveSet& set, const FabricDesc& f, int nx, int ny) {
                 }
             }
     return out;
+}
+
+UvScale uv_scale(const TriangleMesh& mesh) {
+    require(!mesh.uvs.empty() && mesh.uvs.size() == mesh.positions.size(),
+            "a fabric's mesh needs one UV per vertex", "fabric");
+    struct Stretch {
+        double du, dv, area;
+    };
+    std::vector<Stretch> stretch;
+    double area = 0, su = 0, sv = 0;
+    for (const auto& tri : mesh.triangles) {
+        const auto& p0 = mesh.positions[tri[0]];
+        const auto& t0 = mesh.uvs[tri[0]];
+        Eigen::Vector3d e1, e2;
+        Eigen::Matrix2d uv;
+        for (int c = 0; c < 3; ++c) {
+            e1[c] = double(mesh.positions[tri[1]][c]) - double(p0[c]);
+            e2[c] = double(mesh.positions[tri[2]][c]) - double(p0[c]);
+        }
+        uv << double(mesh.uvs[tri[1]].x) - t0.x, double(mesh.uvs[tri[2]].x) - t0.x,
+            double(mesh.uvs[tri[1]].y) - t0.y, double(mesh.uvs[tri[2]].y) - t0.y;
+        const double det = uv.determinant(), a = 0.5 * e1.cross(e2).norm();
+        if (!(std::abs(det) > 1e-12) || !(a > 0) || !std::isfinite(a)) continue;
+        // [e1 e2] = [dp/du dp/dv] uv.
+        Eigen::Matrix<double, 3, 2> edges;
+        edges << e1, e2;
+        const Eigen::Matrix<double, 3, 2> dp = edges * uv.inverse();
+        stretch.push_back({dp.col(0).norm(), dp.col(1).norm(), a});
+        area += a;
+        su += a * dp.col(0).norm();
+        sv += a * dp.col(1).norm();
+    }
+    require(area > 0 && std::isfinite(su) && std::isfinite(sv),
+            "a fabric's mesh has no triangle with both area and UV area", "fabric");
+    UvScale out{su / area, sv / area, 0};
+    for (const Stretch& t : stretch)
+        out.spread = std::max(
+            {out.spread, std::abs(t.du / out.u - 1), std::abs(t.dv / out.v - 1)});
+    return out;
+}
+
+void size_on(FabricDesc& fabric, const UvScale& scale) {
+    fabric.patch_u = float(fabric.ax / scale.u);
+    fabric.patch_v = float(fabric.by / scale.v);
 }
 
 }  // namespace loom::render

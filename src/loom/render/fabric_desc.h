@@ -26,6 +26,24 @@ struct FabricDesc {
     float patch_u = 1, patch_v = 1;
 };
 
+/// How a mesh's UVs map to lengths: the area-weighted mean of |dp/du| and |dp/dv| over
+/// its triangles (scene units, mm for a fabric, per unit of u and of v).
+struct UvScale {
+    double u = 0, v = 0;
+    /// The largest relative deviation of a triangle's |dp/du| or |dp/dv| from the mean
+    /// (0 on a cylinder or rectangle; larger where the UVs stretch).
+    double spread = 0;
+};
+
+/// \brief The UV scale of \p mesh (triangles whose UVs or positions are degenerate
+/// skipped). Throws Error (where: "fabric") unless it has UVs, one per vertex, spanning
+/// some area.
+UvScale uv_scale(const TriangleMesh& mesh);
+
+/// \brief The UV extent of one patch of \p fabric on a mesh of UV scale \p scale, at the
+/// patch's own size: patch_u = ax / scale.u, patch_v = by / scale.v (both in mm).
+void size_on(FabricDesc& fabric, const UvScale& scale);
+
 /// One ply of a patch as the fabric builder takes it (what a loom.patch/1 file holds).
 struct FabricPly {
     bool warp = true;

@@ -16,8 +16,8 @@ namespace loom::render {
 /// sampling (power heuristic) of emitter and material sampling, Russian roulette from
 /// Scene::rr_depth (survival min(0.95, max throughput)), Mitsuba's max_depth. Fibers are
 /// shaded in the fiber frame of fiber_frame.h with h from the hit point; rays leaving a
-/// fiber through it (TT, shadow rays towards the far side) start past its far wall,
-/// which no offset along the normal achieves on thin fibers.
+/// fiber through it (TT, shadow rays towards the far side) start just inside it and
+/// cross it unseen (curves are hit from outside only, hit_point.h's spawn_origin).
 ///
 /// The path's vertices come from a TwoScaleWalk (two-scale fabrics, supplement sec. 3:
 /// next-event estimation at every micro vertex, lights sampled from the macro hit

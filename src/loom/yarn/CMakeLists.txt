@@ -1,5 +1,6 @@
 add_library(loom_yarn STATIC
     contact_grid.cpp contact_grid.h
+    cover.cpp        cover.h
     gauss_newton.cpp gauss_newton.h
     patch.cpp        patch.h
     patch_plies.cpp  patch_plies.h

@@ -76,6 +76,14 @@ double longest_segment(const Patch& p) {
 
 }  // namespace
 
+RelaxParams at_scale(const RelaxParams& p, double s) {
+    RelaxParams out = p;
+    out.bend = p.bend * s * s;
+    out.contact = p.contact / (s * s);
+    out.plane = p.plane / s;
+    return out;
+}
+
 void RelaxParams::validate() const {
     const RelaxParams& p = *this;
     auto ok = [](double x, double lo, double hi) {

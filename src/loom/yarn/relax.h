@@ -44,6 +44,13 @@ struct RelaxParams {
     void validate() const;
 };
 
+/// \brief The settings for a patch \p s times the size of the one \p p is for: bending
+/// times s^2, contact over s^2, the mid-plane and lane springs over s, so that every
+/// energy grows as s and the forces stay: the relaxed patch is the other's scaled by s,
+/// reached in the same steps. Physically, threads s times as thick are as much stiffer
+/// in bending relative to stretching (EI / EA grows as the radius squared).
+RelaxParams at_scale(const RelaxParams& p, double s);
+
 struct RelaxReport {
     double initial_energy = 0, energy = 0;
     double residual = 0;  ///< largest force component at the end (gradient infinity norm)

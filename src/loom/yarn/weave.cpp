@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include <loom/core/timer.h>
 #include <loom/yarn/weave.h>
 
@@ -5,12 +7,24 @@ namespace loom::yarn {
 
 Weave weave(const WeaveDraft& draft, const WeaveOptions& options) {
     Weave w;
-    w.repeat = minimal_repeat(draft);
-    w.draft = crop(draft, w.repeat);
+    WeaveDraft woven = draft;
+    RelaxParams params = options.relax;
+    if (options.density.ends > 0 || options.density.picks > 0) {
+        const Density own = density(draft);
+        const Density target{
+            options.density.ends > 0 ? options.density.ends : own.ends,
+            options.density.picks > 0 ? options.density.picks : own.picks};
+        woven = at_density(draft, target);
+        params = at_scale(params,
+                          std::sqrt(own.ends / target.ends * own.picks / target.picks));
+    }
+    if (options.thickness != 0) woven = with_thickness(woven, options.thickness);
+    w.repeat = minimal_repeat(woven);
+    w.draft = crop(woven, w.repeat);
     w.patch = initial_patch(w.draft, options.layout);
     if (options.relax_patch) {
         const Timer timer;
-        w.relax = relax(w.patch, options.relax, options.stop, options.progress);
+        w.relax = relax(w.patch, params, options.stop, options.progress);
         w.relax_seconds = timer.seconds();
     }
     w.plies = ply_patch(w.patch, options.plies);

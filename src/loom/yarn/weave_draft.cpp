@@ -168,6 +168,52 @@ WeaveDraft builtin_draft(const std::string& spec) {
                 Where);
 }
 
+namespace {
+
+double mean(const std::vector<double>& v) {
+    double sum = 0;
+    for (double x : v) sum += x;
+    return sum / double(v.size());
+}
+
+}  // namespace
+
+Density density(const WeaveDraft& d) {
+    d.validate();
+    return {10 / mean(d.warp_spacing), 10 / mean(d.weft_spacing)};
+}
+
+WeaveDraft at_density(const WeaveDraft& d, const Density& target) {
+    for (double per_cm : {target.ends, target.picks})
+        require(std::isfinite(per_cm) && per_cm >= 0.1 && per_cm <= 1000,
+                fmt::format("a density of {:g} threads per cm is outside [0.1, 1000]",
+                            per_cm),
+                "--density");
+    const Density now = density(d);
+    WeaveDraft out = d;
+    auto scale = [](std::vector<double>& v, double s) {
+        for (double& x : v) x *= s;
+    };
+    scale(out.warp_spacing, now.ends / target.ends);
+    scale(out.warp_thickness, now.ends / target.ends);
+    scale(out.weft_spacing, now.picks / target.picks);
+    scale(out.weft_thickness, now.picks / target.picks);
+    return out;
+}
+
+WeaveDraft with_thickness(const WeaveDraft& d, double ratio) {
+    require(std::isfinite(ratio) && ratio >= 0.05 && ratio <= 1.5,
+            fmt::format("a thread thickness of {:g} x its spacing is outside [0.05, 1.5]",
+                        ratio),
+            "--thickness");
+    WeaveDraft out = d;
+    for (std::size_t i = 0; i < out.warp_thickness.size(); ++i)
+        out.warp_thickness[i] = ratio * out.warp_spacing[i];
+    for (std::size_t j = 0; j < out.weft_thickness.size(); ++j)
+        out.weft_thickness[j] = ratio * out.weft_spacing[j];
+    return out;
+}
+
 WeaveDraft crop(const WeaveDraft& d, const Repeat& r) {
     LOOM_DCHECK(r.ends <= d.ends && r.picks <= d.picks);
     WeaveDraft c = d;

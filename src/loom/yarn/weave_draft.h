@@ -54,6 +54,25 @@ Repeat minimal_repeat(const WeaveDraft& draft);
 /// Throws Error (where: "--pattern") for anything else.
 WeaveDraft builtin_draft(const std::string& spec);
 
+/// Threads per centimetre across the warp (ends) and the weft (picks): a cloth's
+/// density, as sett is given (silk 60-150, cotton and rayon plain weaves 15-40).
+struct Density {
+    double ends = 0, picks = 0;
+};
+
+/// The draft's density: 10 mm over its mean warp and weft spacings.
+Density density(const WeaveDraft& draft);
+
+/// \brief \p draft woven at \p target: each family's spacings and thicknesses scaled
+/// alike (the cover factor kept), so that its mean spacing is 10 / density mm. Throws
+/// Error (where: "--density") unless both densities are finite and in [0.1, 1000] per cm.
+WeaveDraft at_density(const WeaveDraft& draft, const Density& target);
+
+/// \brief \p draft with every thread \p ratio times as thick as its spacing (Peirce's
+/// cover of each family; 0.5 for the built-ins, near 1 for a closed cloth). Throws Error
+/// (where: "--thickness") unless \p ratio is finite and in [0.05, 1.5].
+WeaveDraft with_thickness(const WeaveDraft& draft, double ratio);
+
 /// The sub-draft of \p repeat's size taken from the draft's lower-left corner.
 WeaveDraft crop(const WeaveDraft& draft, const Repeat& repeat);
 

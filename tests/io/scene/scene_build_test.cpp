@@ -763,6 +763,44 @@ const std::string k_fabric_shapes = R"(
     </bsdf>
 </shape>)";
 
+// Without patch_u and patch_v a patch lies on its mesh at its own size in mm: on a
+// rectangle scaled by 10 (UVs [0, 1] over 20 mm) one patch spans a_x / 20 of u; on a
+// cylinder of radius 0.5 and length 3, a_x over the circumference (of the 64-sided tube:
+// 0.04 % short of pi) and b_y / 3 of v. A bsdf shared by both is sized on each.
+TEST(SceneBuild, FabricWithoutAUvSizeLiesAtItsOwnSize) {
+    TempDir dir("scene_build_fabric_size");
+    write_full_scene_files(dir);
+    write_patch(dir);
+    const std::string scene = k_sensor + R"(
+<bsdf type="fabric" id="cloth">
+    <string name="filename" value="plain.json"/>
+    <bsdf type="hair"/>
+</bsdf>
+<shape type="rectangle">
+    <transform name="to_world"><scale value="10"/></transform>
+    <ref id="cloth"/>
+</shape>
+<shape type="cylinder">
+    <point name="p1" value="0, 0, 3"/>
+    <float name="radius" value="0.5"/>
+    <ref id="cloth"/>
+</shape>
+<shape type="rectangle">
+    <transform name="to_world"><scale value="10"/><translate value="0, 0, 5"/></transform>
+    <ref id="cloth"/>
+</shape>)";
+    const render::Scene s = build(scene, dir);
+    ASSERT_EQ(s.fabrics.size(), 2u);  // the two rectangles share one
+    EXPECT_EQ(s.shapes[0].fabric, 0);
+    EXPECT_EQ(s.shapes[1].fabric, 1);
+    EXPECT_EQ(s.shapes[2].fabric, 0);
+    const render::FabricDesc &rect = s.fabrics[0], &tube = s.fabrics[1];
+    EXPECT_NEAR(rect.patch_u, rect.ax / 20, 1e-6 * rect.ax);
+    EXPECT_NEAR(rect.patch_v, rect.by / 20, 1e-6 * rect.by);
+    EXPECT_NEAR(tube.patch_u, tube.ax / Pi, 1e-3 * tube.ax / Pi);
+    EXPECT_NEAR(tube.patch_v, tube.by / 3, 1e-6 * tube.by);
+}
+
 TEST(SceneBuild, FabricOnARectangleAndACylinder) {
     TempDir dir("scene_build_fabric");
     write_full_scene_files(dir);
@@ -933,9 +971,9 @@ TEST(SceneBuild, FabricErrorsNameTheLine) {
         return rect + fabric_bsdf(props, yarns) + "</shape>";
     };
     expect_error(with(R"(<float name="patch_v" value="0.1"/>)"), 4,
-                 "missing property 'patch_u' of bsdf 'fabric'", dir);
+                 "gives patch_v without patch_u: both, or neither", dir);
     expect_error(with(R"(<float name="patch_u" value="0.05"/>)"), 4,
-                 "missing property 'patch_v' of bsdf 'fabric'", dir);
+                 "gives patch_u without patch_v: both, or neither", dir);
     expect_error(with(R"(<float name="patch_u" value="0.05"/>
         <float name="patch_v" value="0"/>)"),
                  5, "patch_v = 0 of bsdf 'fabric' must be finite and > 0", dir);

@@ -44,7 +44,8 @@ private:
     void push_shape(const SceneObject& shape, render::Shape built);
     void add_patch(const SceneObject& shape);
     void add_fabric_shape(const SceneObject& shape, const SceneObject& bsdf);
-    int fabric(const SceneObject& bsdf);
+    int fabric(const SceneObject& bsdf, const TriangleMesh& mesh,
+               const SceneObject& shape);
     int yarn_material(const SceneObject& fabric, const SceneObject* bsdf,
                       std::string_view role);
     void add_light(const SceneObject& emitter);
@@ -55,7 +56,9 @@ private:
 
     render::Scene m_scene;
     std::map<const SceneObject*, int> m_material_of;
-    std::map<const SceneObject*, int> m_fabric_of;  ///< index in Scene::fabrics
+    /// Each `fabric` bsdf as read, before it is sized on a mesh.
+    std::map<const SceneObject*, render::FabricDesc> m_fabric_of;
+    std::vector<const SceneObject*> m_fabric_source;  ///< per Scene::fabrics entry
     std::optional<int> m_default_material;
 };
 
@@ -153,26 +156,46 @@ void SceneBuilder::add_fabric_shape(const SceneObject& shape, const SceneObject&
         fail(*emitter, fmt::format("an area emitter on {} with bsdf 'fabric' is not "
                                    "supported (a fabric does not emit)",
                                    shape.label()));
-    const int index = fabric(bsdf);
+    const int index = fabric(bsdf, *mesh, shape);
     shape.check_all_used();
     push_shape(shape, render::Shape{std::move(geometry),
                                     m_scene.fabrics[std::size_t(index)].warp_material,
                                     RGB(0), index});
 }
 
-/// The index of the `fabric` \p bsdf in Scene::fabrics, built once per object (a
-/// `<ref>` shares it).
-int SceneBuilder::fabric(const SceneObject& bsdf) {
-    if (auto it = m_fabric_of.find(&bsdf); it != m_fabric_of.end()) return it->second;
-    render::FabricDesc f = fabric_patch(bsdf);
-    const std::array<ObjectPtr, 2> yarns = patch_bsdfs(bsdf);
-    f.warp_material = yarn_material(bsdf, yarns[0].get(), "warp");
-    f.weft_material = yarn_material(bsdf, yarns[1].get(), "weft");
-    bsdf.check_all_used();
+/// \brief The index of the `fabric` \p bsdf on \p mesh (the geometry of \p shape) in
+/// Scene::fabrics, built once per object (a `<ref>` shares it) and UV size: without
+/// patch_u and patch_v, the patch lies on the mesh at its own size in mm (the scene's
+/// unit), from the mesh's UV scale.
+int SceneBuilder::fabric(const SceneObject& bsdf, const TriangleMesh& mesh,
+                         const SceneObject& shape) {
+    auto built = m_fabric_of.find(&bsdf);
+    if (built == m_fabric_of.end()) {
+        render::FabricDesc f = fabric_patch(bsdf);
+        const std::array<ObjectPtr, 2> yarns = patch_bsdfs(bsdf);
+        f.warp_material = yarn_material(bsdf, yarns[0].get(), "warp");
+        f.weft_material = yarn_material(bsdf, yarns[1].get(), "weft");
+        bsdf.check_all_used();
+        built = m_fabric_of.emplace(&bsdf, std::move(f)).first;
+    }
+    render::FabricDesc f = built->second;
+    if (f.patch_u == 0) {  // sized on the mesh
+        const render::UvScale scale = render::uv_scale(mesh);
+        if (scale.spread > 0.05)
+            spdlog::warn(
+                "{}: {}'s UVs stretch by up to {:.0f} %: the fabric's density "
+                "varies as much over it",
+                shape.where.str(), shape.label(), 100 * scale.spread);
+        render::size_on(f, scale);
+    }
+    // Shapes of the same bsdf and UV size share one fabric (one stored patch).
+    for (std::size_t i = 0; i < m_scene.fabrics.size(); ++i)
+        if (m_fabric_source[i] == &bsdf && m_scene.fabrics[i].patch_u == f.patch_u
+            && m_scene.fabrics[i].patch_v == f.patch_v)
+            return int(i);
     m_scene.fabrics.push_back(std::move(f));
-    const int index = int(m_scene.fabrics.size()) - 1;
-    m_fabric_of[&bsdf] = index;
-    return index;
+    m_fabric_source.push_back(&bsdf);
+    return int(m_scene.fabrics.size()) - 1;
 }
 
 /// \brief The fiber material of the \p role ("warp" or "weft") yarns of the `fabric`

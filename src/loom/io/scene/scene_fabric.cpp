@@ -27,8 +27,16 @@ namespace loom::io::plugins {
 }
 
 render::FabricDesc fabric_patch(const SceneObject& bsdf) {
-    const float patch_u = float(positive_float(bsdf, "patch_u"));
-    const float patch_v = float(positive_float(bsdf, "patch_v"));
+    // Both UV extents, or neither (the patch is then sized on each mesh, size_on).
+    const bool given_u = bsdf.find("patch_u") != nullptr,
+               given_v = bsdf.find("patch_v") != nullptr;
+    if (given_u != given_v)
+        fail(bsdf, fmt::format("{} gives {} without {}: both, or neither to place the "
+                               "patch at its own size in mm on the mesh",
+                               bsdf.label(), given_u ? "patch_u" : "patch_v",
+                               given_u ? "patch_v" : "patch_u"));
+    const float patch_u = given_u ? float(positive_float(bsdf, "patch_u")) : 0;
+    const float patch_v = given_v ? float(positive_float(bsdf, "patch_v")) : 0;
     const double height_scale = bsdf.get_float("height_scale", 1);
     if (!(height_scale > 0 && height_scale <= render::k_max_height_scale))
         throw Error(fmt::format("height_scale = {} of {} is outside (0, {}]",

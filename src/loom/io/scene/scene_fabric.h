@@ -18,7 +18,8 @@ namespace loom::io::plugins {
 
 /// \brief The patch of the `fabric` \p bsdf: the plies of its loom.patch/1 file as
 /// strands in patch space, z scaled by `height_scale` (render::fabric_desc), and the UV
-/// size of one patch. The materials are left to the caller.
+/// size of one patch (`patch_u`, `patch_v`; both 0 where neither is given: the patch is
+/// to be placed at its own size, render::size_on). The materials are left to the caller.
 render::FabricDesc fabric_patch(const SceneObject& bsdf);
 
 /// \brief The bsdfs of the warp and weft yarns of \p owner (a `patch` shape or a
