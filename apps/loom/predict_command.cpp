@@ -36,7 +36,7 @@ struct PredictArgs {
     std::string capture, out = "out/predict", pattern = "plain", synthesize,
                          reference_yarns, density = "30";
     double thickness = 0.9;
-    int spp = 64, res = 256, photo_size = 128;
+    int spp = 112, res = 768, photo_size = 128;
     bool chiang = false;
     ModelArgs model;
 };

@@ -4,6 +4,7 @@
 
 #include <loom/core/rng.h>
 #include <loom/render/direct_lighting.h>
+#include <loom/render/emitters.h>
 
 namespace loom::render {
 namespace {
@@ -80,6 +81,60 @@ TEST(DirectLighting, LightAndMaterialSamplesSumToTheAlbedoUnderAConstantSky) {
     EXPECT_GT(by_material, by_light);
     // A camera ray (or a delta bounce) sees the sky unweighted.
     EXPECT_EQ(lights.environment_weight({0, 0, 1}, 0), 1.0f);
+}
+
+/// A one-sided emitting square of side 1 at height 5 above (x, 0), facing down.
+Shape emitting_square(float x, float radiance) {
+    const TriangleMesh m{{{x - 0.5f, -0.5f, 5},
+                          {x - 0.5f, 0.5f, 5},
+                          {x + 0.5f, 0.5f, 5},
+                          {x + 0.5f, -0.5f, 5}},
+                         {},
+                         {},
+                         {{0, 1, 2}, {0, 2, 3}}};
+    return {m, 0, RGB(radiance)};
+}
+
+// Next-event estimation picks each emitter in proportion to its power: two equal squares
+// of radiance 1 and 3 a quarter and three quarters of the time; a black sky never. With
+// a sky, every sample's density is the one the MIS weights use for that emitter.
+TEST(Emitters, AreChosenByTheirPower) {
+    Scene s = diffuse_plane();
+    s.shapes.push_back(emitting_square(-5, 1));
+    s.shapes.push_back(emitting_square(5, 3));
+    s.lights.push_back(ConstantLight{RGB(0)});
+    const Emitters dark(s);
+    Rng rng(3, 0);
+    const int n = 100000;
+    int left = 0, sky = 0;
+    for (int i = 0; i < n; ++i) {
+        const auto e = dark.sample({0, 0, 0}, rng.uniform_float(),
+                                   {rng.uniform_float(), rng.uniform_float()});
+        ASSERT_TRUE(e);
+        sky += std::isinf(e->distance);
+        left += e->wi.x < 0;
+    }
+    EXPECT_EQ(sky, 0);
+    EXPECT_NEAR(double(left) / n, 0.25, 0.005);
+
+    s.lights[0] = ConstantLight{RGB(1e-4f)};
+    const Emitters lit(s);
+    const Point3f p(0.5f, 0.25f, 0);
+    for (int i = 0; i < 2000; ++i) {
+        const auto e = lit.sample(p, rng.uniform_float(),
+                                  {rng.uniform_float(), rng.uniform_float()});
+        ASSERT_TRUE(e);
+        if (std::isinf(e->distance)) {
+            ++sky;
+            EXPECT_FLOAT_EQ(e->pdf, lit.environment_pdf(e->wi));
+        } else {
+            const int shape = e->wi.x < 0 ? 1 : 2;
+            EXPECT_NEAR(e->pdf,
+                        lit.area_pdf(shape, p, p + e->wi * e->distance, {0, 0, -1}),
+                        1e-4f * e->pdf);
+        }
+    }
+    EXPECT_GT(sky, 0);
 }
 
 }  // namespace

@@ -16,8 +16,13 @@ struct EmitterSample {
     bool delta = false;  ///< a point or directional light (no MIS)
 };
 
-/// \brief Every emitter of a scene (lights and emitting meshes), chosen uniformly for
-/// next-event estimation; emitting meshes are sampled by area.
+/// \brief Every emitter of a scene (lights and emitting meshes) for next-event
+/// estimation, each chosen in proportion to the power it sends into the sphere around the
+/// shapes that receive light (after pbrt-v4's power light sampler, which counts all of
+/// an emitter's power): a point light I times the sphere's solid angle from it, an
+/// emitting triangle L A cos(towards the sphere) times that solid angle, a light at
+/// infinity its radiance or irradiance over the sphere (4 pi^2 r^2 L, pi r^2 E);
+/// luminances; uniformly if all are black. Emitting meshes are sampled by area.
 class Emitters {
 public:
     explicit Emitters(const Scene& scene);
@@ -46,6 +51,9 @@ private:
     std::vector<AreaEmitter> m_areas;
     std::vector<int> m_area_of_shape;  ///< per shape: index into m_areas or -1
     int m_count = 0;
+    /// Per emitter (the lights, then the areas): its probability of being chosen, and
+    /// their running sum from 0 (m_count + 1 entries).
+    std::vector<float> m_select, m_cdf;
 };
 
 /// The unit geometric normal of triangle \p t of \p mesh (counter-clockwise front).
