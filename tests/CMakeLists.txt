@@ -58,6 +58,7 @@ loom_test_suite(yarn_tests LABEL fast
 
 loom_test_suite(render_tests LABEL fast
     SOURCES render/direct_lighting_test.cpp render/fabric_test.cpp render/hit_point_test.cpp render/curve_frame_test.cpp
+            render/highlight_band_test.cpp
             render/image_compare_test.cpp
             render/light_test.cpp render/pixel_loop_test.cpp render/render_test.cpp render/two_scale_walk_test.cpp
     LIBS loom_render loom_test_support)

@@ -7,6 +7,7 @@ add_library(loom_render STATIC
     embree_geometry.cpp embree_geometry.h
     fabric_desc.cpp   fabric_desc.h
     emitters.cpp      emitters.h
+    highlight_band.cpp highlight_band.h
     hit_point.cpp     hit_point.h
                       image.h
     image_compare.cpp image_compare.h
