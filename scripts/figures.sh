@@ -150,8 +150,13 @@ fabric() {
         --col-label "plain" --col-label "2/1 twill" --col-label "5-shaft satin" \
         --title "Two-scale cloth on a cylinder (thread BCSDF fitted to sim3d)"
 
-    echo "figures: Fig. 12, longitudinal roughness x yarn amplitude (satin)"
-    local sweep=() patch="$PWD/$out/satin.json"
+    # Fig. 12 on a weft-faced satin: its floats run around the cylinder, so the light to the
+    # left draws a band down it (a warp-faced satin's vertical floats cannot reflect it to
+    # a camera that is also above the cloth); the band's width and edge are measured.
+    echo "figures: Fig. 12, longitudinal roughness x yarn amplitude (weft-faced satin)"
+    "$loom" weave --pattern scenes/satin5_weft.wif --flatness 0.6 --density 30 \
+        --out "$out/satin_weft.json" -q
+    local sweep=() patch="$PWD/$out/satin_weft.json"
     for height in 0.5 1 2; do
         for alpha in 0.5 1 2; do
             render scenes/fabric_cylinder.xml -D spp=$((spp / 2)) -D res=256 -D patch="$patch" \
@@ -161,6 +166,8 @@ fabric() {
             sweep+=("$out/fig12_h${height}_a${alpha}.pfm")
         done
     done
+    # Renders whose band the measure cannot separate are listed as such (exit code 2).
+    "$build_dir/bench/highlight_band" "${sweep[@]}" > docs/figures/fabric_fig12.txt || true
     "${plot[@]}" sheet docs/figures/fabric_fig12.png "${sweep[@]}" --cols 3 \
         --col-label "α × 0.5" --col-label "α × 1" --col-label "α × 2" \
         --row-label "amplitude × 0.5" --row-label "amplitude × 1" --row-label "amplitude × 2" \
