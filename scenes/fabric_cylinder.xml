@@ -1,10 +1,12 @@
 <!-- Woven cloth wrapped around a cylinder (two-scale rendering, docs/render.md): a patch
      from `loom weave` instanced over the cylinder's UVs, thread BCSDF yarns, a square
      area light to the left of the camera and a dim sky. The defaults render a plain weave
-     in undyed thread (scenes/plain_patch.json). Relative file names in a scene, those
-     given with -D among them, resolve against the scene's folder (scenes/), not the
-     current one, so a patch of your own is given by its absolute path:
-       build/loom weave --pattern plain --out plain.json
+     at 30 threads per cm, threads 0.9 of their spacing, in undyed thread
+     (scenes/plain_cloth.json: loom weave --pattern plain --density 30 --thickness 0.9).
+     Relative file names in a scene, those given with -D among them, resolve against the
+     scene's folder (scenes/), not the current one, so a patch of your own is given by
+     its absolute path:
+       build/loom weave --pattern plain --density 30 --out plain.json
        build/loom render scenes/fabric_cylinder.xml -D patch=$PWD/plain.json --out cloth.exr
      The patch lies on the cylinder at its own size in mm (its lattice, a along the
      weft, b along the warp): a patch woven at a real density (`loom weave --density`)
@@ -20,7 +22,7 @@
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <default name="res" value="384"/>
-    <default name="patch" value="plain_patch.json"/>
+    <default name="patch" value="plain_cloth.json"/>
     <default name="yarns" value="fabric_yarns.xml"/>
     <default name="thread" value="thread_sim3d.json"/>
     <default name="warp_sigma" value="0.28"/>
