@@ -19,10 +19,11 @@ struct PredictOptions {
     /// The inversion's settings; its stop ends every step of the prediction.
     inverse::InvertOptions invert;
     std::string pattern = "plain";  ///< a built-in weave (yarn::builtin_draft)
-    /// The cloth's density (yarn::at_density): a cotton or rayon plain weave's.
+    /// The cloth's density (yarn::at_density; 0: the draft's own): a cotton or rayon
+    /// plain weave's.
     yarn::Density density{30, 30};
-    /// Threads as thick as this times their spacing (yarn::with_thickness): a closed
-    /// cloth, its yarns flattened to fit (yarn::section_room).
+    /// Threads as thick as this times their spacing (yarn::with_thickness; 0: the
+    /// draft's): a closed cloth, its yarns flattened to fit (yarn::section_room).
     double thickness = 0.9;
     ClothCylinder cylinder;  ///< the cloth's scene; its res and spp the render's
     /// The fiber materials of the warp and weft yarns the photos really show (a

@@ -1,6 +1,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -66,10 +67,7 @@ CurveSet tiled(const CurveSet& set, const FabricDesc& f, int nx, int ny) {
 UvScale uv_scale(const TriangleMesh& mesh) {
     require(!mesh.uvs.empty() && mesh.uvs.size() == mesh.positions.size(),
             "a fabric's mesh needs one UV per vertex", "fabric");
-    struct Stretch {
-        double du, dv, area;
-    };
-    std::vector<Stretch> stretch;
+    std::vector<std::array<double, 2>> stretch;  ///< per triangle: |dp/du|, |dp/dv|
     double area = 0, su = 0, sv = 0;
     for (const auto& tri : mesh.triangles) {
         const auto& p0 = mesh.positions[tri[0]];
@@ -88,7 +86,7 @@ UvScale uv_scale(const TriangleMesh& mesh) {
         Eigen::Matrix<double, 3, 2> edges;
         edges << e1, e2;
         const Eigen::Matrix<double, 3, 2> dp = edges * uv.inverse();
-        stretch.push_back({dp.col(0).norm(), dp.col(1).norm(), a});
+        stretch.push_back({dp.col(0).norm(), dp.col(1).norm()});
         area += a;
         su += a * dp.col(0).norm();
         sv += a * dp.col(1).norm();
@@ -96,9 +94,9 @@ UvScale uv_scale(const TriangleMesh& mesh) {
     require(area > 0 && std::isfinite(su) && std::isfinite(sv),
             "a fabric's mesh has no triangle with both area and UV area", "fabric");
     UvScale out{su / area, sv / area, 0};
-    for (const Stretch& t : stretch)
-        out.spread = std::max(
-            {out.spread, std::abs(t.du / out.u - 1), std::abs(t.dv / out.v - 1)});
+    for (const auto& [du, dv] : stretch)
+        out.spread =
+            std::max({out.spread, std::abs(du / out.u - 1), std::abs(dv / out.v - 1)});
     return out;
 }
 
