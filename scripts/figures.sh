@@ -118,8 +118,8 @@ sim3d() {
 }
 
 # Two-scale fabric (issue 8): the Fig. 11 comparison, cloth on a cylinder for plain, twill
-# and satin, the Fig. 12 sweep (longitudinal roughness x yarn amplitude) and a two-coloured
-# plain weave like Fig. 13. --quick renders at a quarter of the samples.
+# and satin, the Fig. 12 sweep (longitudinal roughness x yarn amplitude, measured) and
+# Fig. 13's two rayon plain weaves. --quick renders at a quarter of the samples.
 fabric() {
     local spp=256 fig11_spp=4096
     [[ "${1:-}" == "--quick" ]] && { spp=64; fig11_spp=512; }
@@ -134,12 +134,13 @@ fabric() {
     "${plot[@]}" compare docs/figures/fabric_fig11.png "$out/fig11_two_scale.pfm" \
         "$out/fig11_brute_force.pfm" --report docs/figures/fabric_fig11.txt
 
-    # Patches: the repeat of each pattern, flattened yarns, woven at 30 threads per cm (a
-    # cotton or rayon plain weave's density); each lies on the cylinder at its own size.
+    # Patches: the repeat of each pattern woven closed at 30 threads per cm (a cotton or
+    # rayon plain weave's density), threads 0.9 of their spacing, sections flattened to
+    # fit; each lies on the cylinder at its own size.
     local cylinders=()
     for pattern in plain twill:2/1 satin:5; do
         local name=${pattern%%:*}
-        "$loom" weave --pattern "$pattern" --flatness 0.6 --density 30 --out "$out/$name.json" -q
+        "$loom" weave --pattern "$pattern" --density 30 --thickness 0.9 --out "$out/$name.json" -q
         echo "figures: cloth on a cylinder, $pattern"
         render scenes/fabric_cylinder.xml -D spp=$spp -D patch="$PWD/$out/$name.json" \
             -D warp_sigma=0.05,0.3,0.6 -D weft_sigma=0.05,0.3,0.6 \
@@ -173,13 +174,18 @@ fabric() {
         --row-label "amplitude × 0.5" --row-label "amplitude × 1" --row-label "amplitude × 2" \
         --title "Fig. 12: longitudinal roughness (columns) × yarn amplitude (rows)"
 
-    echo "figures: Fig. 13, a two-coloured plain weave"
-    local plain="$PWD/$out/plain.json"
+    # Fig. 13: the paper's two rayon plain weaves, pink on pink and blue warp on pink weft
+    # (sigma_a per thread radius: pink absorbs green most, blue absorbs red).
+    echo "figures: Fig. 13, two rayon plain weaves"
+    local plain="$PWD/$out/plain.json" pink=0.05,0.9,0.4 blue=0.9,0.5,0.05
     render scenes/fabric_cylinder.xml -D spp=$spp -D patch="$plain" \
-        -D warp_sigma=0.05,0.9,0.4 -D weft_sigma=0.9,0.5,0.05 \
-        --out "$out/fig13_plain.pfm"
-    "${plot[@]}" sheet docs/figures/fabric_fig13.png "$out/fig13_plain.pfm" --cols 1 \
-        --title "Two-coloured plain weave (pink warp, blue weft)"
+        -D warp_sigma=$pink -D weft_sigma=$pink --out "$out/fig13_pink.pfm"
+    render scenes/fabric_cylinder.xml -D spp=$spp -D patch="$plain" \
+        -D warp_sigma=$blue -D weft_sigma=$pink --out "$out/fig13_blue_pink.pfm"
+    "${plot[@]}" sheet docs/figures/fabric_fig13.png "$out/fig13_pink.pfm" \
+        "$out/fig13_blue_pink.pfm" --cols 2 --col-label "pink on pink" \
+        --col-label "blue warp, pink weft" \
+        --title "Fig. 13: rayon plain weaves, 30 threads per cm"
 }
 
 cd "$root"
