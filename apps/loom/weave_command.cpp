@@ -121,10 +121,13 @@ void run(WeaveArgs& a) {
         spdlog::warn("interrupted: writing the patch as relaxed so far (not converged)");
     const yarn::Density density = yarn::density(draft);
     // Cover: what a viewer sees of the cloth from above (1: closed, no light through),
-    // on a grid of 64 points per thread spacing, at most 4 million.
+    // on a grid of 64 points per thread spacing, at most 4 million (and 1 to 10^4 per
+    // mm).
     const double cover = yarn::cover_factor(
-        patch, std::min(6.4 * std::min(density.ends, density.picks),
-                        std::sqrt(4e6 / (patch.lattice_a.x() * patch.lattice_b.y()))));
+        patch,
+        std::clamp(std::min(6.4 * std::min(density.ends, density.picks),
+                            std::sqrt(4e6 / (patch.lattice_a.x() * patch.lattice_b.y()))),
+                   1.0, 1e4));
     spdlog::info("{:g} ends x {:g} picks per cm; cover factor {:.3f}", density.ends,
                  density.picks, cover);
     const double clearance = yarn::min_clearance(patch);
