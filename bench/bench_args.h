@@ -56,4 +56,23 @@ inline int to_int(const std::string& text) {
     return v;
 }
 
+/// \p text as a double, all of it, or std::invalid_argument.
+inline double to_double(const std::string& text) {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size()) throw std::invalid_argument(text);
+    return v;
+}
+
+/// A Flag's setter storing its value, parsed whole, into \p v.
+inline std::function<void(const std::string&)> into(int& v) {
+    return [&v](const std::string& s) { v = to_int(s); };
+}
+inline std::function<void(const std::string&)> into(double& v) {
+    return [&v](const std::string& s) { v = to_double(s); };
+}
+inline std::function<void(const std::string&)> into(std::string& v) {
+    return [&v](const std::string& s) { v = s; };
+}
+
 }  // namespace loom::bench

@@ -26,23 +26,17 @@ int main(int argc, char** argv) {
     int res = 768, spp = 64, threads = 0;
     double density = 30, thickness = 0.9;
     std::string pattern = "plain";
-    const auto integer = [](int& v) {
-        return [&v](const std::string& s) { v = bench::to_int(s); };
-    };
-    const auto real = [](double& v) {
-        return [&v](const std::string& s) { v = std::stod(s); };
-    };
     bench::parse_flags(argc, argv,
                        "usage: cloth_noise [--res N] [--spp N] [--density D] "
                        "[--thickness T] [--pattern P] [--threads T]\n"
                        "The noise of loom predict's cloth render "
                        "(bench/cloth_noise.cpp).\n",
-                       {{"--res", integer(res)},
-                        {"--spp", integer(spp)},
-                        {"--density", real(density)},
-                        {"--thickness", real(thickness)},
-                        {"--pattern", [&](const std::string& s) { pattern = s; }},
-                        {"--threads", integer(threads)}});
+                       {{"--res", bench::into(res)},
+                        {"--spp", bench::into(spp)},
+                        {"--density", bench::into(density)},
+                        {"--thickness", bench::into(thickness)},
+                        {"--pattern", bench::into(pattern)},
+                        {"--threads", bench::into(threads)}});
     set_thread_count(threads);
     yarn::WeaveOptions options;
     options.density = {density, density};

@@ -424,12 +424,6 @@ std::string table_row(const nlohmann::ordered_json& r) {
 int main(int argc, char** argv) {
     Settings settings;
     std::string json_path, only, group;
-    const auto integer = [](int& v) {
-        return [&v](const std::string& s) { v = bench::to_int(s); };
-    };
-    const auto text = [](std::string& v) {
-        return [&v](const std::string& s) { v = s; };
-    };
     const char* usage =
         "usage: invert_models [--size N] [--spp S] [--compare D] [--stages "
         "quick|default]\n"
@@ -439,14 +433,14 @@ int main(int argc, char** argv) {
         "Inversions of known fibers and threads against the truth and the renders' noise "
         "floor (bench/invert_models.cpp).\n";
     bench::parse_flags(argc, argv, usage,
-                       {{"--size", integer(settings.size)},
-                        {"--spp", integer(settings.spp)},
-                        {"--compare", integer(settings.compare)},
-                        {"--stages", text(settings.stages)},
-                        {"--model", text(settings.model)},
-                        {"--case", text(only)},
-                        {"--group", text(group)},
-                        {"--json", text(json_path)}});
+                       {{"--size", bench::into(settings.size)},
+                        {"--spp", bench::into(settings.spp)},
+                        {"--compare", bench::into(settings.compare)},
+                        {"--stages", bench::into(settings.stages)},
+                        {"--model", bench::into(settings.model)},
+                        {"--case", bench::into(only)},
+                        {"--group", bench::into(group)},
+                        {"--json", bench::into(json_path)}});
     const std::vector<Case> cases = all_cases();
     bool known = only.empty();
     for (const Case& c : cases) known = known || c.name == only;

@@ -52,9 +52,6 @@ int main(int argc, char** argv) {
     loom::inverse::InvertOptions options;
     options.model = loom::inverse::ModelChoice::Thread;  // threads of known parameters
     std::string json_path, only;
-    const auto integer = [](int& v) {
-        return [&v](const std::string& s) { v = bench::to_int(s); };
-    };
     const auto text = [](std::string& v) {
         return [&v](const std::string& s) { v = s; };
     };
@@ -65,13 +62,13 @@ int main(int argc, char** argv) {
                        "FILE]\n"
                        "Round trips of known threads through photos and the inversion "
                        "(bench/invert_roundtrip.cpp).\n",
-                       {{"--size", integer(size)},
-                        {"--clean-spp", integer(clean_spp)},
-                        {"--noisy-spp", integer(noisy_spp)},
-                        {"--sets", integer(sets)},
+                       {{"--size", bench::into(size)},
+                        {"--clean-spp", bench::into(clean_spp)},
+                        {"--noisy-spp", bench::into(noisy_spp)},
+                        {"--sets", bench::into(sets)},
                         {"--json", text(json_path)},
                         {"--set", text(only)},
-                        {"--scatterings", integer(options.vertices)}});
+                        {"--scatterings", bench::into(options.vertices)}});
     const std::vector<Set> all = {
         // scenes/thread_sim3d.json (fitted to the 3D simulation), dyed
         {"sim3d-dyed", thread({0.15, 0.6, 1.4}, {0.375, 0.165, 0.239},

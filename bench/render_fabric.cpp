@@ -36,9 +36,6 @@ int main(int argc, char** argv) {
     using namespace loom::render;
     std::string mode = "two-scale";
     int width = 10, spp = 16, threads = 0;
-    const auto integer = [](int& v) {
-        return [&v](const std::string& s) { v = bench::to_int(s); };
-    };
     bench::parse_flags(argc, argv,
                        "usage: render_fabric --mode two-scale|brute --width N [--spp S] "
                        "[--threads T]\n"
@@ -50,9 +47,9 @@ int main(int argc, char** argv) {
                                  throw std::invalid_argument(s);
                              mode = s;
                          }},
-                        {"--width", integer(width)},
-                        {"--spp", integer(spp)},
-                        {"--threads", integer(threads)}});
+                        {"--width", bench::into(width)},
+                        {"--spp", bench::into(spp)},
+                        {"--threads", bench::into(threads)}});
     set_thread_count(threads);
     Timer timer;
     yarn::PatchLayout layout;

@@ -37,9 +37,6 @@ int main(int argc, char** argv) {
     int threads = 0, spp = 64, rr_depth = 5;
     HairBallParams ball;
     std::string curves_out, image_out;
-    const auto integer = [](int& v) {
-        return [&v](const std::string& s) { v = bench::to_int(s); };
-    };
     const auto text = [](std::string& v) {
         return [&v](const std::string& s) { v = s; };
     };
@@ -49,10 +46,10 @@ int main(int argc, char** argv) {
                        "                       [--out IMAGE.exr|.pfm]\n"
                        "       render_hairball --write-curves FILE [--curves N]\n"
                        "The hair-ball render benchmark (bench/render_hairball.cpp).\n",
-                       {{"--threads", integer(threads)},
-                        {"--spp", integer(spp)},
-                        {"--curves", integer(ball.curves)},
-                        {"--rr-depth", integer(rr_depth)},
+                       {{"--threads", bench::into(threads)},
+                        {"--spp", bench::into(spp)},
+                        {"--curves", bench::into(ball.curves)},
+                        {"--rr-depth", bench::into(rr_depth)},
                         {"--write-curves", text(curves_out)},
                         {"--out", text(image_out)}});
     if (!curves_out.empty()) {
