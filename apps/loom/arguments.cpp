@@ -76,11 +76,7 @@ yarn::Density parse_density(const std::string& text) {
             fmt::format("expected threads per cm, or ENDS,PICKS per cm, got '{}'", text),
             "--density");
     const yarn::Density d{v[0], v.back()};
-    for (double per_cm : {d.ends, d.picks})
-        require(per_cm >= 0.1 && per_cm <= 1000,
-                fmt::format("a density of {:g} threads per cm is outside [0.1, 1000]",
-                            per_cm),
-                "--density");
+    yarn::validate(d);  // 0 too: the library's "the draft's own" is no density to ask for
     return d;
 }
 

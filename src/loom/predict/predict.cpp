@@ -63,10 +63,7 @@ Prediction predict(const inverse::Capture& capture, const PredictOptions& option
     const yarn::WeaveDraft draft = yarn::builtin_draft(options.pattern);
     // The cloth's settings are checked before the minutes of the inversion (0: the
     // draft's own, as yarn::weave takes them).
-    const yarn::Density own = yarn::density(draft);
-    yarn::at_density(draft,
-                     {options.density.ends > 0 ? options.density.ends : own.ends,
-                      options.density.picks > 0 ? options.density.picks : own.picks});
+    yarn::validate(yarn::resolved(options.density, draft));
     if (options.thickness != 0) yarn::with_thickness(draft, options.thickness);
     Prediction p;
 

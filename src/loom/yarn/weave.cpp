@@ -10,10 +10,7 @@ Weave weave(const WeaveDraft& draft, const WeaveOptions& options) {
     WeaveDraft woven = draft;
     RelaxParams params = options.relax;
     if (options.density.ends > 0 || options.density.picks > 0) {
-        const Density own = density(draft);
-        const Density target{
-            options.density.ends > 0 ? options.density.ends : own.ends,
-            options.density.picks > 0 ? options.density.picks : own.picks};
+        const Density own = density(draft), target = resolved(options.density, draft);
         woven = at_density(draft, target);
         params = at_scale(params,
                           std::sqrt(own.ends / target.ends * own.picks / target.picks));

@@ -183,12 +183,22 @@ Density density(const WeaveDraft& d) {
     return {10 / mean(d.warp_spacing), 10 / mean(d.weft_spacing)};
 }
 
-WeaveDraft at_density(const WeaveDraft& d, const Density& target) {
-    for (double per_cm : {target.ends, target.picks})
+Density resolved(const Density& asked, const WeaveDraft& draft) {
+    const Density own = density(draft);
+    return {asked.ends > 0 ? asked.ends : own.ends,
+            asked.picks > 0 ? asked.picks : own.picks};
+}
+
+void validate(const Density& d) {
+    for (double per_cm : {d.ends, d.picks})
         require(std::isfinite(per_cm) && per_cm >= 0.1 && per_cm <= 1000,
                 fmt::format("a density of {:g} threads per cm is outside [0.1, 1000]",
                             per_cm),
                 "--density");
+}
+
+WeaveDraft at_density(const WeaveDraft& d, const Density& target) {
+    validate(target);
     const Density now = density(d);
     WeaveDraft out = d;
     auto scale = [](std::vector<double>& v, double s) {

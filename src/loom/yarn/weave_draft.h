@@ -63,9 +63,16 @@ struct Density {
 /// The draft's density: 10 mm over its mean warp and weft spacings.
 Density density(const WeaveDraft& draft);
 
+/// \p asked with each 0 replaced by \p draft's own density in that direction.
+Density resolved(const Density& asked, const WeaveDraft& draft);
+
+/// Throws Error (where: "--density") unless both densities are finite and in [0.1,
+/// 1000] per cm.
+void validate(const Density& d);
+
 /// \brief \p draft woven at \p target: each family's spacings and thicknesses scaled
 /// alike (the cover factor kept), so that its mean spacing is 10 / density mm. Throws
-/// Error (where: "--density") unless both densities are finite and in [0.1, 1000] per cm.
+/// Error as validate(const Density&) does.
 WeaveDraft at_density(const WeaveDraft& draft, const Density& target);
 
 /// \brief \p draft with every thread \p ratio times as thick as its spacing (Peirce's
