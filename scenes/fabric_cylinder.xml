@@ -15,7 +15,9 @@
      thread BCSDF; any file with those two ids, e.g. plies of Chiang `hair`);
      thread: the loom.thread/1 file of both yarns; warp_sigma / weft_sigma: the yarns'
      absorption (per thread radius, replacing the file's); alpha_scale and
-     height_scale: the longitudinal roughness and the yarn amplitude (supplement Fig. 12).
+     height_scale: the longitudinal roughness and the yarn amplitude (supplement Fig. 12);
+     light_size and light_radiance: the square light's half-side in mm and its radiance
+     (a smaller light draws sharper highlights).
      Its twin: `loom predict` builds this scene as values (src/loom/predict/
      cloth_cylinder.h, ClothCylinder); tests/predict/cloth_cylinder_test.cpp holds the two
      to the same pixels, so change both together. -->
@@ -29,6 +31,8 @@
     <default name="weft_sigma" value="0.28"/>
     <default name="alpha_scale" value="1"/>
     <default name="height_scale" value="1"/>
+    <default name="light_size" value="15"/>
+    <default name="light_radiance" value="200"/>
     <integrator type="path">
         <integer name="max_depth" value="24"/>
     </integrator>
@@ -50,13 +54,13 @@
     </emitter>
     <shape type="rectangle">
         <transform name="to_world">
-            <scale value="15"/>
+            <scale value="$light_size"/>
             <rotate x="1" angle="-90"/>
             <rotate z="1" angle="-35"/>
             <translate value="-90, -130, 50"/>
         </transform>
         <emitter type="area">
-            <rgb name="radiance" value="200"/>
+            <rgb name="radiance" value="$light_radiance"/>
         </emitter>
     </shape>
     <include filename="$yarns"/>

@@ -153,26 +153,34 @@ fabric() {
 
     # Fig. 12 on a weft-faced satin: its floats run around the cylinder, so the light to the
     # left draws a band down it (a warp-faced satin's vertical floats cannot reflect it to
-    # a camera that is also above the cloth); the band's width and edge are measured.
+    # a camera that is also above the cloth); the band's width and edge are measured and
+    # written under each render. The light is a fifth of the default's size (as bright
+    # in all): a large light blurs the band's edge as much as the roughness does.
     echo "figures: Fig. 12, longitudinal roughness x yarn amplitude (weft-faced satin)"
     "$loom" weave --pattern scenes/satin5_weft.wif --flatness 0.6 --density 30 \
         --out "$out/satin_weft.json" -q
     local sweep=() patch="$PWD/$out/satin_weft.json"
-    for height in 0.5 1 2; do
-        for alpha in 0.5 1 2; do
-            render scenes/fabric_cylinder.xml -D spp=$((spp / 2)) -D res=256 -D patch="$patch" \
+    for height in 0.125 0.25 0.5 1; do
+        for alpha in 0.25 0.5 1; do
+            render scenes/fabric_cylinder.xml -D spp=$spp -D res=384 -D patch="$patch" \
                 -D alpha_scale=$alpha -D height_scale=$height \
+                -D light_size=3 -D light_radiance=5000 \
                 -D warp_sigma=0.05,0.3,0.6 -D weft_sigma=0.05,0.3,0.6 \
                 --out "$out/fig12_h${height}_a${alpha}.pfm"
             sweep+=("$out/fig12_h${height}_a${alpha}.pfm")
         done
     done
     # Renders whose band the measure cannot separate are listed as such (exit code 2).
-    "$build_dir/bench/highlight_band" "${sweep[@]}" > docs/figures/fabric_fig12.txt || true
-    "${plot[@]}" sheet docs/figures/fabric_fig12.png "${sweep[@]}" --cols 3 \
-        --col-label "α × 0.5" --col-label "α × 1" --col-label "α × 2" \
-        --row-label "amplitude × 0.5" --row-label "amplitude × 1" --row-label "amplitude × 2" \
-        --title "Fig. 12: longitudinal roughness (columns) × yarn amplitude (rows)"
+    local band=("$build_dir/bench/highlight_band" --rows 0.5)
+    "${band[@]}" "${sweep[@]}" > docs/figures/fabric_fig12.txt || true
+    local captions=()
+    while IFS= read -r line; do captions+=(--caption "$line"); done \
+        < <("${band[@]}" --captions "${sweep[@]}" || true)
+    "${plot[@]}" sheet docs/figures/fabric_fig12.png "${sweep[@]}" --cols 3 "${captions[@]}" \
+        --col-label "α × 0.25" --col-label "α × 0.5" --col-label "α × 1" \
+        --row-label "amplitude × 0.125" --row-label "amplitude × 0.25" \
+        --row-label "amplitude × 0.5" --row-label "amplitude × 1" \
+        --title "Fig. 12: roughness α × yarn amplitude; band width and edge in cylinder widths"
 
     # Fig. 13: the paper's two rayon plain weaves, pink on pink and blue warp on pink weft
     # (sigma_a per thread radius: pink absorbs green most, blue absorbs red).

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Figures from `loom render` outputs: contact sheets and the two-scale comparison.
 
-  renders.py sheet OUT.png --cols N [--title T] [--row-label L ...] [--col-label L ...] IMG.pfm...
+  renders.py sheet OUT.png --cols N [--title T] [--row-label L ...] [--col-label L ...]
+                    [--caption C ...] IMG.pfm...
       the renders (linear PFM, shown sRGB-encoded and clamped) in a grid, row by row,
-      with optional row and column labels (supplement Fig. 12's sweep, the cylinders).
+      with optional row and column labels and a caption under each render (supplement
+      Fig. 12's sweep with its measured band, the cylinders).
   renders.py compare OUT.png A.pfm B.pfm [--labels A B] [--report OUT.txt]
       A (two-scale) and B (brute force) side by side with their relative difference
       |A - B| / B, and the mean relative error printed (and written to --report):
@@ -58,6 +60,8 @@ def sheet(args) -> None:
         raise pc.PlotError(f"{len(args.row_label)} row labels for {rows} rows")
     if args.col_label and len(args.col_label) != cols:
         raise pc.PlotError(f"{len(args.col_label)} column labels for {cols} columns")
+    if args.caption and len(args.caption) != len(images):
+        raise pc.PlotError(f"{len(args.caption)} captions for {len(images)} images")
     panel = 2.6 if cols > 1 else 4.5  # inches; a single render gets room for its title
     fig, axes = plt.subplots(rows, cols, figsize=(panel * cols + 0.6, panel * rows + 0.6),
                              squeeze=False)
@@ -66,6 +70,8 @@ def sheet(args) -> None:
         ax.set_yticks([])
         if k < len(images):
             ax.imshow(srgb(images[k]), interpolation="lanczos")
+            if args.caption:
+                ax.set_xlabel(args.caption[k], fontsize=9)
         else:
             ax.axis("off")
     for r, label in enumerate(args.row_label or []):
@@ -115,6 +121,7 @@ def main() -> int:
     s.add_argument("--title")
     s.add_argument("--row-label", action="append")
     s.add_argument("--col-label", action="append")
+    s.add_argument("--caption", action="append")
     c = sub.add_parser("compare")
     c.add_argument("out")
     c.add_argument("a")
