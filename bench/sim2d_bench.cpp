@@ -2,9 +2,12 @@
 // supplement's Fig. 5 (R = 10, d = 0.05, M = 20000). Six sigma_a are tallied per ray in a
 // real run; here only the trace is timed (bench/BENCHMARKS.md has the whole-run numbers).
 
+#include <vector>
+
 #include <benchmark/benchmark.h>
 
 #include <loom/sim2d/circle_grid.h>
+#include <loom/sim2d/lane_tracer.h>
 #include <loom/sim2d/rough_tracer.h>
 #include <loom/sim2d/tracer.h>
 
@@ -49,6 +52,40 @@ void BM_Sim2dTrace(benchmark::State& state) {
 }
 BENCHMARK(BM_Sim2dTrace)
     ->Name("sim2d/trace/r")
+    ->Arg(5)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(40)
+    ->Arg(100);
+
+/// The lane tracer (8 rays per SIMD lane set) on the same packings and rays, 4096 rays
+/// per call; the argument is r in tenths.
+void BM_Sim2dLanes(benchmark::State& state) {
+    sim2d::CrossSection cs = section(double(state.range(0)) / 10);
+    sim2d::CircleGrid grid(cs);
+    sim2d::LaneTracer lanes(grid);
+    sim2d::Optics optics(1.55, 0);
+    constexpr std::size_t n = 4096;
+    std::vector<sim2d::LaneRay> rays(n);
+    std::vector<sim2d::RayPath> out(n);
+    Rng rng(1, 0);
+    long long i = 0, chords = 0;
+    for (auto _ : state) {
+        for (sim2d::LaneRay& r : rays) {
+            r.y = -10 + 20 * float((double(i++ % 1000003) + 0.5) / 1000003);
+            r.key_lo = rng.next_u32();
+            r.key_hi = rng.next_u32();
+        }
+        lanes.trace(optics, rays.data(), n, out.data(), 1000);
+        for (const sim2d::RayPath& p : out) chords += p.chords;
+        benchmark::DoNotOptimize(out.data());
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(n));
+    state.counters["chords/ray"] = double(chords) / double(state.iterations() * n);
+    state.counters["avx2"] = sim2d::LaneTracer::uses_avx2();
+}
+BENCHMARK(BM_Sim2dLanes)
+    ->Name("sim2d/lanes/r")
     ->Arg(5)
     ->Arg(10)
     ->Arg(20)

@@ -11,8 +11,8 @@ target_compile_definitions(loom_fuzz_support
 
 # fuzz_<name> is built from fuzz_<name>.cpp and seeded from corpus/<name>/.
 set(LOOM_FUZZ_TARGETS
-    wif scene_xml scene_build patch thread sim2d sim3d capture circles obj ply curve
-    hair exr png_jpeg pfm)
+    wif scene_xml scene_build patch thread sim2d sim3d sim2d_part capture circles obj ply
+    curve hair exr png_jpeg pfm)
 add_custom_target(fuzzers)
 foreach(name IN LISTS LOOM_FUZZ_TARGETS)
     add_executable(fuzz_${name} fuzz_${name}.cpp)

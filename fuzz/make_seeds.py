@@ -254,6 +254,38 @@ def json_seeds():
                      "intensity": [[0.1, 0.2, 0.2, 0.1], [0.4, 0.3, 0.3, 0.4],
                                    [0.1, 0.0, 0.0, 0.1]]} for t in (0, 45)]}))
 
+    # Parts of sharded runs (loom.sim2d-part/1): a whole single-circle run in one part
+    # (two rays, four bins: its lobes add up to its histogram), a shard of a random run
+    # that built one of its two packings, and a rough (sim3d) part.
+    unit = 2 ** 28
+    run = {"fibers": "single", "thread_radius": 10.0, "fiber_radii": [], "gap": 0.05,
+           "attempts": 20000, "configs": 1, "rays": 2, "eta": 1.55, "sigma_a": [0.0],
+           "theta_i_deg": [0.0], "bins": 4, "seed": 0, "include_unscattered": False,
+           "max_interactions": 1000}
+    seed("sim2d_part", "single.json", compact({
+        "schema": "loom.sim2d-part/1", "params": run, "shard": "1/1", "complete": True,
+        "settings": [{"rays": 2, "unscattered": 0, "lost": [0],
+                      "hist": [0, unit, 0, unit],
+                      "lobe_hist": [0, 0, 0, 0, 0, unit, 0, 0, 0, 0, 0, unit,
+                                    0, 0, 0, 0]}],
+        "sections": [[[1, 1.0]]]}))
+    random_run = dict(run, fibers="random", fiber_radii=[2.0], configs=2, rays=3,
+                      sigma_a=[0.0, 0.1])
+    seed("sim2d_part", "random_shard.json", compact({
+        "schema": "loom.sim2d-part/1", "params": random_run, "shard": "2/2",
+        "complete": True,
+        "settings": [{"rays": 3, "unscattered": 1, "lost": [0, 0],
+                      "hist": [unit, 0, unit, 0, unit // 2, 0, unit // 3, 0],
+                      "lobe_hist": []}],
+        "sections": [[None, [11, 0.42]]]}))
+    rough_run = dict(random_run, configs=1, sigma_a=[0.0], theta_bins=2, roughness=0.1)
+    seed("sim2d_part", "rough.json", compact({
+        "schema": "loom.sim3d-part/1", "params": rough_run, "shard": "1/1",
+        "complete": True,
+        "settings": [{"rays": 3, "unscattered": 0, "lost": [unit],
+                      "hist": [0, unit, 0, 0, 0, 0, unit, 0], "lobe_hist": []}],
+        "sections": [[[12, 0.45]]]}))
+
     with open(os.path.join(ROOT, "scenes", "capture", "capture.json")) as f:
         capture = json.load(f)
     seed("capture", "capture.json", compact(capture))

@@ -37,7 +37,7 @@ loom_test_suite(fiber_slow_tests LABEL slow
 
 loom_test_suite(sim2d_tests LABEL fast
     SOURCES sim2d/circle_grid_test.cpp sim2d/cross_section_test.cpp
-            sim2d/rough_trace_test.cpp sim2d/simulation_test.cpp
+            sim2d/lane_tracer_test.cpp sim2d/rough_trace_test.cpp sim2d/shard_test.cpp sim2d/simulation_test.cpp
     LIBS loom_sim2d)
 
 loom_test_suite(sim2d_slow_tests LABEL slow
@@ -83,13 +83,14 @@ loom_test_suite(io_tests LABEL fast
             io/formats/wif_file_test.cpp
             io/schemas/capture_json_test.cpp io/schemas/fiber_json_test.cpp
             io/schemas/fit_json_test.cpp
-            io/schemas/sim2d_json_test.cpp io/schemas/sim2d_read_test.cpp
+            io/schemas/sim2d_json_test.cpp io/schemas/sim2d_part_test.cpp
+            io/schemas/sim2d_read_test.cpp
     LIBS loom_io OpenEXR::OpenEXR)
 target_compile_definitions(io_tests PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 loom_test_suite(app_tests LABEL fast
     SOURCES apps/cli_error_line_test.cpp apps/cli_invert_test.cpp apps/cli_render_test.cpp
-            apps/cli_test.cpp
+            apps/cli_shard_test.cpp apps/cli_test.cpp
     LIBS loom_io loom_core nlohmann_json::nlohmann_json)
 loom_test_suite(app_slow_tests LABEL slow
     SOURCES apps/cli_predict_slow_test.cpp

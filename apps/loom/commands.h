@@ -10,6 +10,7 @@ namespace loom::app {
 void add_fit_command(CLI::App& app);
 void add_furnace_command(CLI::App& app);
 void add_invert_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
 void add_predict_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_sim2d_command(CLI::App& app);

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     loom::app::add_fit_command(app);
     loom::app::add_furnace_command(app);
     loom::app::add_invert_command(app);
+    loom::app::add_merge_command(app);
     loom::app::add_predict_command(app);
     loom::app::add_render_command(app);
     loom::app::add_sim2d_command(app);

@@ -1,5 +1,6 @@
 // loom sim2d and loom sim3d: light through the cross-section of a thread (supplement
-// sec. 1.2), and through a thread of rough fibers in 3D (sec. 2).
+// sec. 1.2), and through a thread of rough fibers in 3D (sec. 2); with --shard, one part
+// of such a run, and loom merge, the parts added up into the run's result.
 
 #include <memory>
 
@@ -29,7 +30,7 @@ struct Sim2dArgs {
     CLI::Option* configs_option = nullptr;
     std::string fiber_radius = "1";
     std::string sigma_a = "0", theta_i = "0";
-    std::string out, plot;
+    std::string out, plot, shard;
     bool rough = false;  ///< loom sim3d
     sim2d::Sim2dParams params;
 };
@@ -88,6 +89,22 @@ void run(Sim2dArgs& a) {
 
     InterruptGuard interrupt;
     Timer timer;
+    if (!a.shard.empty()) {
+        const sim2d::Shard shard = sim2d::Shard::parse(a.shard);
+        require(a.plot.empty(),
+                "a shard has no distributions to plot: plot the merged run", "--plot");
+        const sim2d::Sim2dTallies part =
+            sim2d::trace_tallies(params, shard, &interrupt.flag());
+        JsonOutput json(io::sim2d_part_to_json(params, a.fibers, part).dump() + "\n",
+                        a.out, false, a.rough ? "sim3d" : "sim2d");
+        spdlog::info("shard {}/{} in {:.1f} s", shard.index, shard.count,
+                     timer.seconds());
+        if (!part.complete) {
+            spdlog::warn("interrupted: the part is marked incomplete (merge refuses it)");
+            throw Interrupted{};
+        }
+        return;
+    }
     sim2d::Sim2dRun run = sim2d::simulate(params, &interrupt.flag());
     std::string text = io::sim2d_to_json(params, a.fibers, run).dump() + "\n";
 
@@ -185,7 +202,62 @@ void add_trace_command(CLI::App& app, bool rough) {
                     rough ? "Write the loom.sim3d/1 JSON here (default: stdout)"
                           : "Write the loom.sim2d/1 JSON here (default: stdout)");
     cmd->add_option("--plot", a->plot, "Also draw the distributions into this PNG");
+    cmd->add_option("--shard", a->shard,
+                    rough ? "Trace part K of N (K/N) and write its loom.sim3d-part/1 for "
+                            "loom merge"
+                          : "Trace part K of N (K/N) and write its loom.sim2d-part/1 for "
+                            "loom merge");
     cmd->callback([a] { run(*a); });
+}
+
+struct MergeArgs {
+    std::vector<std::string> parts;
+    std::string out, plot;
+};
+
+/// The first parameter in which \p a and \p b differ.
+std::string first_difference(const nlohmann::json& a, const nlohmann::json& b) {
+    for (const auto& [key, value] : a.items())
+        if (!b.contains(key) || b[key] != value) return key;
+    for (const auto& [key, value] : b.items())
+        if (!a.contains(key)) return key;
+    return "?";
+}
+
+void merge(const MergeArgs& a) {
+    if (!a.out.empty()) check_output_file(a.out);
+    if (!a.plot.empty()) check_plot_file(a.plot);
+    std::vector<io::Sim2dPart> parts;
+    for (const std::string& path : a.parts) {
+        io::Sim2dPart part = io::read_sim2d_part(path);
+        if (!parts.empty()) {
+            const io::Sim2dPart& first = parts.front();
+            const auto kind = [](const io::Sim2dPart& x) {
+                return x.params.theta_bins > 0 ? "sim3d" : "sim2d";
+            };
+            require(kind(part) == kind(first),
+                    fmt::format("a {} part among the {} parts of {}", kind(part),
+                                kind(first), a.parts[0]),
+                    path);
+            require(part.params_json == first.params_json,
+                    fmt::format("a part of another run than {}: '{}' differs", a.parts[0],
+                                first_difference(first.params_json, part.params_json)),
+                    path);
+            require(part.fibers_label == first.fibers_label,
+                    fmt::format("a part of another run than {}", a.parts[0]), path);
+        }
+        parts.push_back(std::move(part));
+    }
+    const sim2d::Sim2dParams params = parts.front().params;
+    const std::string label = parts.front().fibers_label;
+    std::vector<sim2d::Sim2dTallies> tallies;
+    for (io::Sim2dPart& part : parts) tallies.push_back(std::move(part.tallies));
+    const sim2d::Sim2dRun run =
+        sim2d::normalise(params, sim2d::merge_tallies(params, std::move(tallies)));
+    JsonOutput json(io::sim2d_to_json(params, label, run).dump() + "\n", a.out,
+                    !a.plot.empty(), "merge");
+    spdlog::info("merged {} parts: {} results", a.parts.size(), run.results.size());
+    if (!a.plot.empty()) plot(json.path(), a.plot, params);
 }
 
 }  // namespace
@@ -195,6 +267,19 @@ void add_sim2d_command(CLI::App& app) {
 }
 void add_sim3d_command(CLI::App& app) {
     add_trace_command(app, true);
+}
+void add_merge_command(CLI::App& app) {
+    auto a = std::make_shared<MergeArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "merge",
+        "Add up the parts of a sim2d or sim3d run traced with --shard K/N into the "
+        "run's result (the same bytes as the unsharded run)");
+    cmd->add_option("parts", a->parts, "The N parts (loom.sim2d-part/1 or sim3d-part/1)")
+        ->required();
+    cmd->add_option("--out", a->out,
+                    "Write the loom.sim2d/1 (sim3d/1) JSON here (default: stdout)");
+    cmd->add_option("--plot", a->plot, "Also draw the distributions into this PNG");
+    cmd->callback([a] { merge(*a); });
 }
 
 }  // namespace loom::app

@@ -1,15 +1,15 @@
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <default name="res" value="384"/>
-    <default name="patch" value="plain_patch.json"/>
+    <default name="patch" value="plain_cloth.json"/>
     <default name="yarns" value="fabric_yarns.xml"/>
     <default name="thread" value="thread_sim3d.json"/>
-    <default name="patch_u" value="0.0106103"/>
-    <default name="patch_v" value="0.025"/>
     <default name="warp_sigma" value="0.28"/>
     <default name="weft_sigma" value="0.28"/>
     <default name="alpha_scale" value="1"/>
     <default name="height_scale" value="1"/>
+    <default name="light_size" value="15"/>
+    <default name="light_radiance" value="200"/>
     <integrator type="path">
         <integer name="max_depth" value="24"/>
     </integrator>
@@ -31,13 +31,13 @@
     </emitter>
     <shape type="rectangle">
         <transform name="to_world">
-            <scale value="15"/>
+            <scale value="$light_size"/>
             <rotate x="1" angle="-90"/>
             <rotate z="1" angle="-35"/>
             <translate value="-90, -130, 50"/>
         </transform>
         <emitter type="area">
-            <rgb name="radiance" value="200"/>
+            <rgb name="radiance" value="$light_radiance"/>
         </emitter>
     </shape>
     <include filename="$yarns"/>
@@ -47,8 +47,6 @@
         <float name="radius" value="30"/>
         <bsdf type="fabric">
             <string name="filename" value="$patch"/>
-            <float name="patch_u" value="$patch_u"/>
-            <float name="patch_v" value="$patch_v"/>
             <float name="height_scale" value="$height_scale"/>
             <ref name="warp" id="warp"/>
             <ref name="weft" id="weft"/>

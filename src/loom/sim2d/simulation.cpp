@@ -1,6 +1,8 @@
+#include <charconv>
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <span>
 
 #include <fmt/format.h>
 #include <oneapi/tbb/enumerable_thread_specific.h>
@@ -9,6 +11,7 @@
 #include <loom/core/parallel.h>
 #include <loom/core/progress.h>
 #include <loom/sim2d/circle_grid.h>
+#include <loom/sim2d/lane_tracer.h>
 #include <loom/sim2d/rough_tracer.h>
 #include <loom/sim2d/simulation.h>
 #include <loom/sim2d/tracer.h>
@@ -19,33 +22,66 @@ namespace {
 
 constexpr long long k_rays_per_batch = 1 << 16;
 /// Tallies are fixed point with this many fractional bits: integer sums are exact and
-/// associative, so the thread-local tallies add up to the same bits in any order.
-constexpr double k_fixed_scale = 268435456.0;  // 2^28
-constexpr int k_lobes = 4;
+/// associative, so the thread-local tallies (and shards) add up to the same bits in any
+/// order.
+constexpr double k_fixed_scale = Sim2dTallies::fixed_scale;
+constexpr int k_lobes = Sim2dTallies::lobes;
 
-/// One thread's tallies for one (fiber radius, theta_i) setting.
-struct Tally {
-    Tally(std::size_t n_sigma, int bins, bool lobes)
-        : hist(n_sigma * std::size_t(bins)),
-          lobe_hist(lobes ? n_sigma * k_lobes * std::size_t(bins) : 0),
-          lost(n_sigma) {}
-    std::vector<std::uint64_t> hist;       ///< [sigma][bin]
-    std::vector<std::uint64_t> lobe_hist;  ///< [sigma][lobe][bin]
-    std::vector<std::uint64_t> lost;       ///< [sigma]
-    std::uint64_t unscattered = 0, rays = 0;
+/// The shape of a setting's tallies.
+struct TallyShape {
+    std::size_t sigma = 0;
+    int bins = 0;  ///< histogram bins (theta x phi for the 3D trace)
+    bool lobes = false;
 
-    void add(const Tally& o) {
-        for (std::size_t i = 0; i < hist.size(); ++i) hist[i] += o.hist[i];
-        for (std::size_t i = 0; i < lobe_hist.size(); ++i) lobe_hist[i] += o.lobe_hist[i];
-        for (std::size_t i = 0; i < lost.size(); ++i) lost[i] += o.lost[i];
-        unscattered += o.unscattered;
-        rays += o.rays;
+    explicit TallyShape(const Sim2dParams& p)
+        : sigma(p.sigma_a.size()),
+          bins(p.bins * std::max(1, p.theta_bins)),
+          lobes(p.fibers == FiberSource::Single && p.theta_bins == 0) {}
+    SettingTally zero() const {
+        SettingTally t;
+        t.hist.assign(sigma * std::size_t(bins), 0);
+        t.lobe_hist.assign(lobes ? sigma * k_lobes * std::size_t(bins) : 0, 0);
+        t.lost.assign(sigma, 0);
+        return t;
+    }
+    bool fits(const SettingTally& t) const {
+        return t.hist.size() == sigma * std::size_t(bins)
+               && t.lobe_hist.size() == (lobes ? sigma * k_lobes * std::size_t(bins) : 0)
+               && t.lost.size() == sigma;
     }
 };
+
+void add(SettingTally& to, const SettingTally& o) {
+    for (std::size_t i = 0; i < to.hist.size(); ++i) to.hist[i] += o.hist[i];
+    for (std::size_t i = 0; i < to.lobe_hist.size(); ++i)
+        to.lobe_hist[i] += o.lobe_hist[i];
+    for (std::size_t i = 0; i < to.lost.size(); ++i) to.lost[i] += o.lost[i];
+    to.unscattered += o.unscattered;
+    to.rays += o.rays;
+}
 
 std::uint64_t to_fixed(float w) {
     return std::uint64_t(double(w) * k_fixed_scale + 0.5);
 }
+
+/// A setting's work units: configuration major, then ray batch.
+struct Units {
+    long long batches = 0;
+    std::uint64_t per_setting = 0;
+    std::uint64_t begin = 0, end = 0;  ///< the shard's block
+
+    Units(const Sim2dParams& p, const Shard& shard)
+        : batches((p.rays + k_rays_per_batch - 1) / k_rays_per_batch),
+          per_setting(std::uint64_t(p.effective_configs()) * std::uint64_t(batches)),
+          begin(per_setting * std::uint64_t(shard.index - 1)
+                / std::uint64_t(shard.count)),
+          end(per_setting * std::uint64_t(shard.index) / std::uint64_t(shard.count)) {}
+    /// Whether the shard traces any ray of configuration \p c.
+    bool touches(std::uint64_t c) const {
+        return c * std::uint64_t(batches) < end
+               && (c + 1) * std::uint64_t(batches) > begin;
+    }
+};
 
 int bin_of(float dx, float dy, int bins) {
     double u =
@@ -72,18 +108,22 @@ struct Traced {
 struct Sections {
     std::vector<CrossSection> sections;
     std::vector<std::unique_ptr<CircleGrid>> grids;
+    /// The lane tracer of each section it suits (2D trace only), else null.
+    std::vector<std::unique_ptr<LaneTracer>> lanes;
 };
 
-/// Stops early (leaving later sections empty) once \p stopped() is true.
+/// The sections of the configurations \p units touches (the others stay empty); stops
+/// early (leaving later sections empty) once \p stopped() is true.
 template <typename Stopped>
 Sections build_sections(const Sim2dParams& p, std::size_t radius_index,
-                        const Stopped& stopped) {
+                        const Units& units, const Stopped& stopped) {
     Sections s;
     const int n = p.effective_configs();
     s.sections.resize(std::size_t(n));
     s.grids.resize(std::size_t(n));
+    s.lanes.resize(std::size_t(n));
     parallel_for(std::uint64_t(n), [&](std::uint64_t c) {
-        if (stopped()) return;
+        if (stopped() || !units.touches(c)) return;
         CrossSection cs;
         if (p.fibers == FiberSource::Single) {
             cs = single_circle(p.thread_radius);
@@ -97,6 +137,8 @@ Sections build_sections(const Sim2dParams& p, std::size_t radius_index,
                 {p.thread_radius, p.fiber_radii[radius_index], p.gap, p.attempts}, rng);
         }
         s.grids[c] = std::make_unique<CircleGrid>(cs);
+        if (p.theta_bins == 0 && LaneTracer::suits(*s.grids[c]))
+            s.lanes[c] = std::make_unique<LaneTracer>(*s.grids[c]);
         s.sections[c] = std::move(cs);
     });
     return s;
@@ -161,31 +203,49 @@ void Sim2dParams::validate() const {
             where);
 }
 
-Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
+void Shard::validate() const {
+    require(count >= 1 && count <= 1'000'000 && index >= 1 && index <= count,
+            fmt::format("shard {}/{}: need 1 <= K <= N <= 1e6", index, count), "--shard");
+}
+
+Shard Shard::parse(std::string_view text) {
+    Shard shard;
+    const auto slash = text.find('/');
+    const auto number = [](std::string_view t, int& v) {
+        const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+        return ec == std::errc() && end == t.data() + t.size();
+    };
+    require(slash != std::string_view::npos && number(text.substr(0, slash), shard.index)
+                && number(text.substr(slash + 1), shard.count),
+            fmt::format("shard '{}' is not K/N (e.g. 2/8)", text), "--shard");
+    shard.validate();
+    return shard;
+}
+
+Sim2dTallies trace_tallies(const Sim2dParams& p, const Shard& shard,
+                           const std::atomic<bool>* stop) {
     p.validate();
+    shard.validate();
     const bool rough = p.theta_bins > 0;
-    const bool single = p.fibers == FiberSource::Single && !rough;  // lobes: 2D only
-    const int hist_bins = p.bins * std::max(1, p.theta_bins);
+    const TallyShape shape(p);
     const std::size_t n_radii =
         p.fibers == FiberSource::Random ? p.fiber_radii.size() : 1;
     const std::size_t n_sigma = p.sigma_a.size();
-    const int configs = p.effective_configs();
-    const long long batches = (p.rays + k_rays_per_batch - 1) / k_rays_per_batch;
-    const std::uint64_t units_per_setting =
-        std::uint64_t(configs) * std::uint64_t(batches);
+    const Units units(p, shard);
     ProgressBar progress(rough ? "sim3d" : "sim2d",
-                         units_per_setting * n_radii * p.theta_i_deg.size());
+                         (units.end - units.begin) * n_radii * p.theta_i_deg.size());
     auto stopped = [&] { return stop && stop->load(std::memory_order_relaxed); };
 
-    Sim2dRun run;
+    Sim2dTallies out;
+    out.shard = shard;
     for (std::size_t ri = 0; ri < n_radii && !stopped(); ++ri) {
-        Sections sec = build_sections(p, ri, stopped);
-        double mean_fibers = 0, packing = 0;
-        for (const CrossSection& cs : sec.sections) {
-            mean_fibers += double(cs.fibers.size()) / configs;
-            packing += cs.packing_fraction() / configs;
-        }
-        for (std::size_t ti = 0; ti < p.theta_i_deg.size(); ++ti) {
+        Sections sec = build_sections(p, ri, units, stopped);
+        auto& stats = out.sections.emplace_back(sec.sections.size());
+        for (std::size_t c = 0; c < sec.sections.size(); ++c)
+            if (sec.grids[c])
+                stats[c] = SectionStats{int(sec.sections[c].fibers.size()),
+                                        sec.sections[c].packing_fraction()};
+        for (std::size_t ti = 0; ti < p.theta_i_deg.size() && !stopped(); ++ti) {
             const double theta = p.theta_i_deg[ti] * std::numbers::pi / 180;
             const Optics optics(p.eta, theta);
             const RoughOptics rough_optics(p.eta, theta, p.roughness);
@@ -203,31 +263,26 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
                               r.length, r.chords};
             };
             const std::uint64_t setting = ri * p.theta_i_deg.size() + ti;
-            tbb::enumerable_thread_specific<Tally> tallies(n_sigma, hist_bins, single);
+            tbb::enumerable_thread_specific<SettingTally> tallies(shape.zero());
 
-            parallel_for(units_per_setting, [&](std::uint64_t unit) {
+            parallel_for(units.end - units.begin, [&](std::uint64_t k) {
                 if (stopped()) return;
-                const std::uint64_t config = unit / std::uint64_t(batches);
-                const long long batch = (long long)(unit % std::uint64_t(batches));
+                const std::uint64_t unit = units.begin + k;
+                const std::uint64_t config = unit / std::uint64_t(units.batches);
+                const long long batch = (long long)(unit % std::uint64_t(units.batches));
                 const CircleGrid& grid = *sec.grids[config];
                 const float R = grid.extent();
-                Rng rng(p.seed, setting * units_per_setting + unit);
-                Tally& tally = tallies.local();
-                // Batch b takes rays k = b, b + batches, ...: every batch spans the whole
-                // diameter, stratified, so a partial run is still unbiased.
-                for (long long k = batch; k < p.rays; k += batches) {
-                    float y = -R
-                              + 2 * R
-                                    * float((double(k) + rng.uniform_double())
-                                            / double(p.rays));
-                    Traced path = trace(grid, y, rng);
+                Rng rng(p.seed, setting * units.per_setting + unit);
+                SettingTally& tally = tallies.local();
+                auto add_path = [&](const Traced& path) {
                     ++tally.rays;
                     if (path.fate == RayFate::Unscattered) {
                         ++tally.unscattered;
-                        if (!p.include_unscattered) continue;
+                        if (!p.include_unscattered) return;
                     }
-                    const int bin = path.bin;
-                    int lobe = std::min(path.chords, k_lobes - 1);
+                    const std::size_t bin = std::size_t(path.bin);
+                    const std::size_t lobe =
+                        std::size_t(std::min(path.chords, k_lobes - 1));
                     for (std::size_t s = 0; s < n_sigma; ++s) {
                         float w = p.sigma_a[s] > 0
                                       ? std::exp(-float(p.sigma_a[s]) * path.length)
@@ -237,60 +292,203 @@ Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
                             tally.lost[s] += q;
                             continue;
                         }
-                        tally.hist[s * hist_bins + bin] += q;
-                        if (single)
-                            tally.lobe_hist[(s * k_lobes + lobe) * p.bins + bin] += q;
+                        tally.hist[s * std::size_t(shape.bins) + bin] += q;
+                        if (shape.lobes)
+                            tally.lobe_hist[(s * k_lobes + lobe) * std::size_t(p.bins)
+                                            + bin] += q;
+                    }
+                };
+                // Batch b takes rays i = b, b + batches, ...: every batch spans the whole
+                // diameter, stratified, so a partial run is still unbiased.
+                auto height = [&](long long i) {
+                    return -R
+                           + 2 * R
+                                 * float((double(i) + rng.uniform_double())
+                                         / double(p.rays));
+                };
+                if (const LaneTracer* lanes = sec.lanes[config].get()) {
+                    // In chunks: each ray's height and stream key from the unit's stream,
+                    // in ray order, then all traced at once.
+                    constexpr std::size_t chunk = 1024;
+                    LaneRay starts[chunk];
+                    RayPath paths[chunk];
+                    for (long long i = batch; i < p.rays;) {
+                        std::size_t m = 0;
+                        for (; m < chunk && i < p.rays; ++m, i += units.batches) {
+                            starts[m].y = height(i);
+                            starts[m].key_lo = rng.next_u32();
+                            starts[m].key_hi = rng.next_u32();
+                        }
+                        lanes->trace(optics, starts, m, paths, p.max_interactions);
+                        for (const RayPath& r : std::span(paths, m))
+                            add_path({r.fate, bin_of(r.dx, r.dy, p.bins),
+                                      r.length * optics.inv_cos_theta_t, r.chords});
+                    }
+                } else {
+                    for (long long i = batch; i < p.rays; i += units.batches) {
+                        const float y = height(i);
+                        add_path(trace(grid, y, rng));
                     }
                 }
                 progress.advance();
             });
 
-            Tally total(n_sigma, hist_bins, single);
-            for (const Tally& t : tallies) total.add(t);
-            if (total.rays == 0) break;
-            if (total.rays < std::uint64_t(configs) * std::uint64_t(p.rays))
-                run.complete = false;
-
-            const double n = double(total.rays);
-            const double per_bin = 1
-                                   / (k_fixed_scale * n * (2 * std::numbers::pi / p.bins)
-                                      * (rough ? std::numbers::pi / p.theta_bins : 1.0));
-            for (std::size_t s = 0; s < n_sigma; ++s) {
-                Sim2dResult r;
-                if (p.fibers == FiberSource::Random) r.fiber_radius = p.fiber_radii[ri];
-                r.theta_i_deg = p.theta_i_deg[ti];
-                r.sigma_a = p.sigma_a[s];
-                r.intensity.resize(std::size_t(hist_bins));
-                for (int b = 0; b < hist_bins; ++b) {
-                    std::uint64_t h = total.hist[s * hist_bins + b];
-                    r.intensity[b] = double(h) * per_bin;
-                    r.scattered += double(h) / k_fixed_scale / n;
-                }
-                if (single) {
-                    r.lobes.emplace();
-                    for (int l = 0; l < k_lobes; ++l) {
-                        auto& lobe = (*r.lobes)[std::size_t(l)];
-                        lobe.resize(std::size_t(p.bins));
-                        for (int b = 0; b < p.bins; ++b)
-                            lobe[b] =
-                                double(total.lobe_hist[(s * k_lobes + l) * p.bins + b])
-                                * per_bin;
-                    }
-                }
-                r.unscattered = double(total.unscattered) / n;
-                r.lost = double(total.lost[s]) / k_fixed_scale / n;
-                double unscattered_energy = p.include_unscattered ? 0 : r.unscattered;
-                r.absorbed = std::max(0.0, 1 - r.scattered - unscattered_energy - r.lost);
-                r.mean_fibers = mean_fibers;
-                r.packing_fraction = packing;
-                r.rays = (long long)total.rays;
-                run.results.push_back(std::move(r));
-            }
+            SettingTally total = shape.zero();
+            for (const SettingTally& t : tallies) add(total, t);
+            if (stopped()) out.complete = false;
+            out.settings.push_back(std::move(total));
         }
     }
-    if (stopped()) run.complete = false;
+    if (stopped()) out.complete = false;
     progress.finish();
+    return out;
+}
+
+Sim2dRun normalise(const Sim2dParams& p, const Sim2dTallies& tallies) {
+    const bool rough = p.theta_bins > 0;
+    const TallyShape shape(p);
+    const int configs = p.effective_configs();
+    const std::size_t n_theta = p.theta_i_deg.size();
+    Sim2dRun run;
+    run.complete = tallies.complete;
+    for (std::size_t setting = 0; setting < tallies.settings.size(); ++setting) {
+        const SettingTally& total = tallies.settings[setting];
+        if (total.rays == 0) break;
+        if (total.rays < std::uint64_t(configs) * std::uint64_t(p.rays))
+            run.complete = false;
+        const std::size_t ri = setting / n_theta, ti = setting % n_theta;
+        double mean_fibers = 0, packing = 0;
+        for (const std::optional<SectionStats>& st : tallies.sections[ri])
+            if (st) {
+                mean_fibers += double(st->fibers) / configs;
+                packing += st->packing_fraction / configs;
+            }
+
+        const double n = double(total.rays);
+        const double per_bin = 1
+                               / (k_fixed_scale * n * (2 * std::numbers::pi / p.bins)
+                                  * (rough ? std::numbers::pi / p.theta_bins : 1.0));
+        for (std::size_t s = 0; s < shape.sigma; ++s) {
+            Sim2dResult r;
+            if (p.fibers == FiberSource::Random) r.fiber_radius = p.fiber_radii[ri];
+            r.theta_i_deg = p.theta_i_deg[ti];
+            r.sigma_a = p.sigma_a[s];
+            r.intensity.resize(std::size_t(shape.bins));
+            for (int b = 0; b < shape.bins; ++b) {
+                std::uint64_t h =
+                    total.hist[s * std::size_t(shape.bins) + std::size_t(b)];
+                r.intensity[std::size_t(b)] = double(h) * per_bin;
+                r.scattered += double(h) / k_fixed_scale / n;
+            }
+            if (shape.lobes) {
+                r.lobes.emplace();
+                for (int l = 0; l < k_lobes; ++l) {
+                    auto& lobe = (*r.lobes)[std::size_t(l)];
+                    lobe.resize(std::size_t(p.bins));
+                    for (int b = 0; b < p.bins; ++b)
+                        lobe[std::size_t(b)] =
+                            double(total.lobe_hist[(s * k_lobes + std::size_t(l)) * p.bins
+                                                   + std::size_t(b)])
+                            * per_bin;
+                }
+            }
+            r.unscattered = double(total.unscattered) / n;
+            r.lost = double(total.lost[s]) / k_fixed_scale / n;
+            double unscattered_energy = p.include_unscattered ? 0 : r.unscattered;
+            r.absorbed = std::max(0.0, 1 - r.scattered - unscattered_energy - r.lost);
+            r.mean_fibers = mean_fibers;
+            r.packing_fraction = packing;
+            r.rays = (long long)total.rays;
+            run.results.push_back(std::move(r));
+        }
+    }
     return run;
+}
+
+Sim2dTallies merge_tallies(const Sim2dParams& p, std::vector<Sim2dTallies> parts) {
+    require(!parts.empty(), "no parts to merge", "merge");
+    const int count = parts.front().shard.count;
+    std::vector<int> seen(std::size_t(count) + 1, 0);
+    for (const Sim2dTallies& part : parts) {
+        part.shard.validate();
+        require(part.shard.count == count,
+                fmt::format("shard {}/{} among parts of {} shards", part.shard.index,
+                            part.shard.count, count),
+                "merge");
+        require(++seen[std::size_t(part.shard.index)] == 1,
+                fmt::format("shard {}/{} is given twice", part.shard.index, count),
+                "merge");
+        require(part.complete,
+                fmt::format("shard {}/{} did not finish (interrupted): run it again",
+                            part.shard.index, count),
+                "merge");
+    }
+    for (int k = 1; k <= count; ++k)
+        require(seen[std::size_t(k)] == 1,
+                fmt::format("shard {}/{} is missing", k, count), "merge");
+
+    const TallyShape shape(p);
+    const std::size_t n_radii =
+        p.fibers == FiberSource::Random ? p.fiber_radii.size() : 1;
+    const std::size_t n_settings = n_radii * p.theta_i_deg.size();
+    const std::size_t configs = std::size_t(p.effective_configs());
+    // Every part's shapes first: what is allocated below is no larger than a part.
+    for (const Sim2dTallies& part : parts) {
+        const std::string at = fmt::format("shard {}/{}", part.shard.index, count);
+        require(part.settings.size() == n_settings && part.sections.size() == n_radii,
+                fmt::format("{}: {} settings, the parameters give {}", at,
+                            part.settings.size(), n_settings),
+                "merge");
+        for (const SettingTally& t : part.settings)
+            require(
+                shape.fits(t),
+                fmt::format("{}: tallies of another size than the parameters give", at),
+                "merge");
+        for (const auto& row : part.sections)
+            require(row.size() == configs,
+                    fmt::format("{}: {} packings, the parameters give {}", at, row.size(),
+                                configs),
+                    "merge");
+    }
+    Sim2dTallies out;
+    out.shard = {1, 1};
+    out.settings.assign(n_settings, shape.zero());
+    out.sections.assign(n_radii, std::vector<std::optional<SectionStats>>(configs));
+    for (const Sim2dTallies& part : parts) {
+        for (std::size_t i = 0; i < n_settings; ++i)
+            add(out.settings[i], part.settings[i]);
+        for (std::size_t ri = 0; ri < n_radii; ++ri)
+            for (std::size_t c = 0; c < configs; ++c) {
+                const auto& mine = part.sections[ri][c];
+                auto& merged = out.sections[ri][c];
+                if (!mine) continue;
+                // Two parts that traced one packing built the same one.
+                require(!merged
+                            || (merged->fibers == mine->fibers
+                                && merged->packing_fraction == mine->packing_fraction),
+                        fmt::format("the parts disagree on packing {} of fiber radius {}",
+                                    c + 1, ri + 1),
+                        "merge");
+                merged = mine;
+            }
+    }
+    for (std::size_t ri = 0; ri < n_radii; ++ri)
+        for (std::size_t c = 0; c < configs; ++c)
+            require(
+                out.sections[ri][c].has_value(),
+                fmt::format("no part built packing {} of fiber radius {}", c + 1, ri + 1),
+                "merge");
+    const std::uint64_t expected = std::uint64_t(configs) * std::uint64_t(p.rays);
+    for (const SettingTally& t : out.settings)
+        require(t.rays == expected,
+                fmt::format("the parts hold {} rays of a setting, the parameters give {}",
+                            t.rays, expected),
+                "merge");
+    return out;
+}
+
+Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {
+    return normalise(p, trace_tallies(p, {1, 1}, stop));
 }
 
 }  // namespace loom::sim2d

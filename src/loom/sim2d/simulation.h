@@ -2,8 +2,10 @@
 
 #include <array>
 #include <atomic>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <loom/sim2d/cross_section.h>
@@ -72,6 +74,59 @@ struct Sim2dRun {
     bool complete = true;  ///< false if stopped early; results then hold what finished
 };
 
+/// \brief Part K of N of a run (K from 1): of each setting's work units (configuration
+/// major, then ray batch: simulate()'s units), the contiguous block [(K - 1) U / N,
+/// K U / N), so that a shard builds about 1/N of the packings.
+struct Shard {
+    int index = 1, count = 1;
+    /// Throws Error unless 1 <= index <= count <= 1e6.
+    void validate() const;
+    /// The shard "K/N"; throws Error for any other text or an invalid shard.
+    static Shard parse(std::string_view text);
+};
+
+/// The exact integer tallies of one (fiber radius, theta_i) setting: fixed point with
+/// Sim2dTallies::fixed_scale to the unit, so that parts add up to the same bits.
+struct SettingTally {
+    std::vector<std::uint64_t> hist;       ///< [sigma][bin]
+    std::vector<std::uint64_t> lobe_hist;  ///< [sigma][lobe][bin]: single circle only
+    std::vector<std::uint64_t> lost;       ///< [sigma]
+    std::uint64_t unscattered = 0, rays = 0;
+};
+
+/// What a packing contributes to its results besides its rays.
+struct SectionStats {
+    int fibers = 0;
+    double packing_fraction = 0;
+};
+
+/// \brief A run's (or a shard's) tallies before normalisation: what `loom sim2d
+/// --shard` writes and `loom merge` adds up.
+struct Sim2dTallies {
+    static constexpr double fixed_scale = 268435456.0;  ///< 2^28
+    static constexpr int lobes = 4;                     ///< R, TT, TRT, higher
+    Shard shard;
+    /// One per (fiber radius, theta_i), radius major, for the settings reached.
+    std::vector<SettingTally> settings;
+    /// [radius][configuration]: the packings this part built (nullopt: another part's).
+    std::vector<std::vector<std::optional<SectionStats>>> sections;
+    bool complete = true;  ///< false if stopped early
+};
+
+/// \brief Traces the share \p shard of the run \p params describes (as simulate()),
+/// returning its tallies. Throws Error for invalid parameters or shard.
+Sim2dTallies trace_tallies(const Sim2dParams& params, const Shard& shard,
+                           const std::atomic<bool>* stop = nullptr);
+
+/// \brief The results of complete tallies (one part, or all parts merged): the
+/// distributions normalised by the rays traced, as simulate() returns them.
+Sim2dRun normalise(const Sim2dParams& params, const Sim2dTallies& tallies);
+
+/// \brief The tallies of the whole run from its N shards in any order: integer sums, so
+/// exactly those of the unsharded run. Throws Error for a part of another shard count,
+/// a duplicated or missing shard, an incomplete part, or tallies of other shapes.
+Sim2dTallies merge_tallies(const Sim2dParams& params, std::vector<Sim2dTallies> parts);
+
 /// \brief Runs the cross-section simulation: for every fiber radius (or the single or
 /// given section) and every theta_i, traces `configs` x `rays` rays, tallying every
 /// sigma_a from the same paths (a ray's weight is exp(-sigma_a L) for its in-fiber 3D
@@ -81,6 +136,7 @@ struct Sim2dRun {
 /// tallied in fixed point, so the result depends on the seed only, not on the thread
 /// count. If \p stop becomes true, units not yet started are skipped and the run returns
 /// what finished, normalised by the rays actually traced, with complete = false.
+/// The whole run in one part: normalise(params, trace_tallies(params, {1, 1}, stop)).
 Sim2dRun simulate(const Sim2dParams& params, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace loom::sim2d

@@ -18,6 +18,30 @@ nlohmann::ordered_json sim2d_to_json(const sim2d::Sim2dParams& params,
                                      const std::string& fibers_label,
                                      const sim2d::Sim2dRun& run);
 
+/// \brief The `loom.sim2d-part/1` (`loom.sim3d-part/1`) document of one shard of a run
+/// (docs/conventions.md): the schema, the run's parameters exactly as its `loom.sim2d/1`
+/// would hold them, the shard "K/N", whether it completed, and its exact tallies: per
+/// setting the rays, unscattered rays and the fixed-point histogram, lobe and lost
+/// counts; per fiber radius and packing the fiber count and packing fraction of the
+/// packings it built (null for the others').
+nlohmann::ordered_json sim2d_part_to_json(const sim2d::Sim2dParams& params,
+                                          const std::string& fibers_label,
+                                          const sim2d::Sim2dTallies& tallies);
+
+/// A shard read back: the run's parameters (a circles file's section reduced to its
+/// boundary radius: enough to merge and write the result), as written and as values.
+struct Sim2dPart {
+    sim2d::Sim2dParams params;
+    std::string fibers_label;
+    nlohmann::json params_json;
+    sim2d::Sim2dTallies tallies;
+};
+
+/// \brief Reads a `loom.sim2d-part/1` or `loom.sim3d-part/1` file. Throws Error naming
+/// the file for unreadable or malformed JSON, another schema, parameters out of range
+/// and tallies of another shape than its parameters give.
+Sim2dPart read_sim2d_part(const std::filesystem::path& path);
+
 /// What a fit needs from a `loom.sim2d/1` file.
 struct Sim2dFile {
     double thread_radius = 0;  ///< R, the unit of length of the file's sigma_a

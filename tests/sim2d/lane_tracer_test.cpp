@@ -1,0 +1,166 @@
+// The lane tracer against the scalar one it replaces (trace_ray): the same distribution
+// of exit directions, chords and path lengths on packings and at oblique incidence; a
+// ray's result depends on its key alone; the AVX2 and the generic kernel agree to the
+// bit.
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <loom/core/rng.h>
+#include <loom/sim2d/circle_grid.h>
+#include <loom/sim2d/lane_tracer.h>
+#include <loom/sim2d/tracer.h>
+
+#include "support/statistics.h"
+
+namespace loom::sim2d {
+namespace {
+
+/// What the two tracers' rays add up to: the exit directions of scattered rays in
+/// `bins` azimuthal bins, fate counts, and the mean and spread of chords and length.
+struct Summary {
+    std::vector<double> hist;
+    double unscattered = 0, lost = 0, chords = 0, chords2 = 0, length = 0, length2 = 0;
+    double n = 0;
+
+    explicit Summary(int bins) : hist(std::size_t(bins), 0.0) {}
+    void add(const RayPath& p) {
+        ++n;
+        if (p.fate == RayFate::Unscattered) ++unscattered;
+        if (p.fate == RayFate::Lost) ++lost;
+        if (p.fate == RayFate::Scattered) {
+            const double u = (std::atan2(double(p.dy), double(p.dx)) + std::numbers::pi)
+                             / (2 * std::numbers::pi);
+            hist[std::min(hist.size() - 1, std::size_t(u * double(hist.size())))] += 1;
+        }
+        chords += p.chords, chords2 += double(p.chords) * p.chords;
+        length += p.length, length2 += double(p.length) * p.length;
+    }
+};
+
+/// |mean_a - mean_b| in standard errors of the difference.
+double z_score(double sum_a, double sum2_a, double sum_b, double sum2_b, double n) {
+    const double ma = sum_a / n, mb = sum_b / n;
+    const double va = sum2_a / n - ma * ma, vb = sum2_b / n - mb * mb;
+    return std::abs(ma - mb) / std::sqrt((va + vb) / n);
+}
+
+/// Traces \p n rays stratified across the thread with both tracers and checks that
+/// their distributions agree: a two-sample chi-square test of the exit directions
+/// (bins with fewer than 20 rays in both pooled) and z-scores of the means.
+void expect_same_distribution(const CrossSection& cs, double theta_deg, int n) {
+    const CircleGrid grid(cs);
+    const LaneTracer lanes(grid);
+    const Optics optics(1.55, theta_deg * std::numbers::pi / 180);
+    const float R = grid.extent();
+    constexpr int bins = 90;
+    Summary scalar(bins), lane(bins);
+    Rng rng(42, 0), keys(43, 0);
+    std::vector<LaneRay> rays(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+        const float y = -R + 2 * R * float((i + 0.5) / n);
+        scalar.add(trace_ray(grid, optics, y, rng, 1000));
+        rays[std::size_t(i)] = {y, keys.next_u32(), keys.next_u32()};
+    }
+    std::vector<RayPath> out(rays.size());
+    lanes.trace(optics, rays.data(), rays.size(), out.data(), 1000);
+    for (const RayPath& p : out) lane.add(p);
+
+    double chi2 = 0, pooled_a = 0, pooled_b = 0;
+    int dof = -1;
+    for (int b = 0; b < bins; ++b) {
+        pooled_a += scalar.hist[std::size_t(b)];
+        pooled_b += lane.hist[std::size_t(b)];
+        if (pooled_a + pooled_b < 40 && b + 1 < bins) continue;
+        chi2 += (pooled_a - pooled_b) * (pooled_a - pooled_b) / (pooled_a + pooled_b);
+        ++dof;
+        pooled_a = pooled_b = 0;
+    }
+    ASSERT_GT(dof, 10);
+    const double p_value = test::gamma_q(0.5 * dof, 0.5 * chi2);
+    EXPECT_GT(p_value, 1e-4) << "chi2 " << chi2 << " with " << dof << " dof";
+    EXPECT_LT(z_score(scalar.chords, scalar.chords2, lane.chords, lane.chords2, n), 4.5);
+    EXPECT_LT(z_score(scalar.length, scalar.length2, lane.length, lane.length2, n), 4.5);
+    EXPECT_LT(std::abs(scalar.unscattered - lane.unscattered),
+              4.5 * std::sqrt(scalar.unscattered + lane.unscattered) + 1);
+    // A ray entering at grazing incidence meets the far wall at the critical angle,
+    // where rounding may choose total internal reflection for good: rare, either way.
+    EXPECT_LE(lane.lost, 1e-4 * n);
+    EXPECT_LE(scalar.lost, 1e-4 * n);
+}
+
+/// Equal to the bit (the fields: RayPath has padding).
+bool same(const RayPath& a, const RayPath& b) {
+    auto bits = [](float x) { return std::bit_cast<std::uint32_t>(x); };
+    return a.fate == b.fate && bits(a.dx) == bits(b.dx) && bits(a.dy) == bits(b.dy)
+           && bits(a.length) == bits(b.length) && a.chords == b.chords;
+}
+
+CrossSection packing(double fiber_radius, std::uint64_t seed) {
+    Rng rng(seed, 0);
+    return random_packing({10, fiber_radius, 0.05, 20000}, rng);
+}
+
+}  // namespace
+
+TEST(LaneTracer, MatchesTheScalarTracerOnPackings) {
+    expect_same_distribution(packing(1, 5), 0, 200'000);
+    expect_same_distribution(packing(0.5, 6), 0, 100'000);
+    expect_same_distribution(packing(2, 7), 0, 200'000);
+}
+
+TEST(LaneTracer, MatchesTheScalarTracerAtObliqueIncidence) {
+    expect_same_distribution(packing(1, 8), 40, 200'000);
+    expect_same_distribution(single_circle(10), 60, 200'000);
+}
+
+// A ray's path is a function of its key: traced alone or among others, in any lane.
+TEST(LaneTracer, ARaysResultDependsOnItsKeyAlone) {
+    const CircleGrid grid(packing(1, 9));
+    const LaneTracer lanes(grid);
+    const Optics optics(1.55, 0.3);
+    std::vector<LaneRay> rays;
+    Rng keys(1, 0);
+    for (int i = 0; i < 37; ++i)
+        rays.push_back({-9.5f + 0.5f * float(i % 38), keys.next_u32(), keys.next_u32()});
+    std::vector<RayPath> together(rays.size());
+    lanes.trace(optics, rays.data(), rays.size(), together.data(), 1000);
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        RayPath alone;
+        lanes.trace(optics, &rays[i], 1, &alone, 1000);
+        EXPECT_TRUE(same(alone, together[i])) << i;
+    }
+}
+
+// The AVX2 kernel (where the CPU has it) and the generic one compute the same bits, so
+// a run's bytes do not depend on the machine's vector width.
+TEST(LaneTracer, TheAvx2AndGenericKernelsAgreeToTheBit) {
+    if (!LaneTracer::uses_avx2()) GTEST_SKIP() << "this CPU has no AVX2";
+    const CircleGrid grid(packing(1, 10));
+    std::vector<float> x, y, r, r2, inv_r;
+    for (const CircleGrid::Fiber& f : grid.fibers()) {
+        x.push_back(f.x), y.push_back(f.y), r.push_back(f.r);
+        r2.push_back(f.r * f.r), inv_r.push_back(1 / f.r);
+    }
+    const Optics optics(1.55, 0.5);
+    const lanes::Scene scene{x.data(),           y.data(),     r.data(),
+                             r2.data(),          inv_r.data(), int(x.size()),
+                             -2 * grid.extent(), optics.eta,   optics.eta_p,
+                             optics.cos_theta,   1000};
+    std::vector<LaneRay> rays;
+    Rng keys(2, 0);
+    for (int i = 0; i < 5000; ++i)
+        rays.push_back(
+            {-10 + 20 * keys.uniform_float(), keys.next_u32(), keys.next_u32()});
+    std::vector<RayPath> a(rays.size()), b(rays.size());
+    lanes::trace_avx2(scene, rays.data(), rays.size(), a.data());
+    lanes::trace_generic(scene, rays.data(), rays.size(), b.data());
+    for (std::size_t i = 0; i < rays.size(); ++i) ASSERT_TRUE(same(a[i], b[i])) << i;
+}
+
+}  // namespace loom::sim2d
