@@ -52,22 +52,20 @@ void BM_Sim2dTrace(benchmark::State& state) {
 }
 BENCHMARK(BM_Sim2dTrace)
     ->Name("sim2d/trace/r")
+    ->Arg(4)
     ->Arg(5)
     ->Arg(10)
     ->Arg(20)
     ->Arg(40)
     ->Arg(100);
 
-/// The lane tracer (8 rays per SIMD lane set) on the same packings and rays, 4096 rays
-/// per call; the argument is r in tenths.
-void BM_Sim2dLanes(benchmark::State& state) {
-    sim2d::CrossSection cs = section(double(state.range(0)) / 10);
-    sim2d::CircleGrid grid(cs);
-    sim2d::LaneTracer lanes(grid);
-    sim2d::Optics optics(1.55, 0);
+/// Times \p trace(rays, out) of the lane tracer over 4096 rays per call, the rays
+/// stratified as in time_rays, each with its key.
+template <typename Path, typename Trace>
+void time_lanes(benchmark::State& state, const Trace& trace) {
     constexpr std::size_t n = 4096;
     std::vector<sim2d::LaneRay> rays(n);
-    std::vector<sim2d::RayPath> out(n);
+    std::vector<Path> out(n);
     Rng rng(1, 0);
     long long i = 0, chords = 0;
     for (auto _ : state) {
@@ -76,16 +74,30 @@ void BM_Sim2dLanes(benchmark::State& state) {
             r.key_lo = rng.next_u32();
             r.key_hi = rng.next_u32();
         }
-        lanes.trace(optics, rays.data(), n, out.data(), 1000);
-        for (const sim2d::RayPath& p : out) chords += p.chords;
+        trace(rays.data(), n, out.data());
+        for (const Path& p : out) chords += p.chords;
         benchmark::DoNotOptimize(out.data());
     }
     state.SetItemsProcessed(state.iterations() * std::int64_t(n));
     state.counters["chords/ray"] = double(chords) / double(state.iterations() * n);
     state.counters["avx2"] = sim2d::LaneTracer::uses_avx2();
 }
+
+/// The lane tracer (8 rays per SIMD register) on the same packings; the argument is r
+/// in tenths.
+void BM_Sim2dLanes(benchmark::State& state) {
+    sim2d::CrossSection cs = section(double(state.range(0)) / 10);
+    sim2d::CircleGrid grid(cs);
+    sim2d::LaneTracer lanes(grid);
+    sim2d::Optics optics(1.55, 0);
+    time_lanes<sim2d::RayPath>(
+        state, [&](const sim2d::LaneRay* rays, std::size_t n, sim2d::RayPath* out) {
+            lanes.trace(optics, rays, n, out, 1000);
+        });
+}
 BENCHMARK(BM_Sim2dLanes)
     ->Name("sim2d/lanes/r")
+    ->Arg(4)
     ->Arg(5)
     ->Arg(10)
     ->Arg(20)
@@ -102,6 +114,26 @@ void BM_Sim3dTrace(benchmark::State& state) {
         return trace_rough_ray(grid, optics, y, rng, 1000);
     });
 }
+/// The lane tracer through rough fibers, as BM_Sim2dLanes.
+void BM_Sim3dLanes(benchmark::State& state) {
+    sim2d::CrossSection cs = section(double(state.range(0)) / 10);
+    sim2d::CircleGrid grid(cs);
+    sim2d::LaneTracer lanes(grid);
+    sim2d::RoughOptics optics(1.55, 0, double(state.range(1)) / 1000);
+    time_lanes<sim2d::RoughRayPath>(
+        state, [&](const sim2d::LaneRay* rays, std::size_t n, sim2d::RoughRayPath* out) {
+            lanes.trace_rough(optics, rays, n, out, 1000);
+        });
+}
+BENCHMARK(BM_Sim3dLanes)
+    ->Name("sim3d/lanes/r/alpha")
+    ->Args({5, 100})
+    ->Args({10, 0})
+    ->Args({10, 100})
+    ->Args({20, 100})
+    ->Args({40, 100})
+    ->Args({100, 100});
+
 BENCHMARK(BM_Sim3dTrace)
     ->Name("sim3d/trace/r/alpha")
     ->Args({5, 100})

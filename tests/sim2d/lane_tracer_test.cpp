@@ -3,10 +3,12 @@
 // ray's result depends on its key alone; the AVX2 and the generic kernel agree to the
 // bit.
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -14,6 +16,7 @@
 #include <loom/core/rng.h>
 #include <loom/sim2d/circle_grid.h>
 #include <loom/sim2d/lane_tracer.h>
+#include <loom/sim2d/rough_tracer.h>
 #include <loom/sim2d/tracer.h>
 
 #include "support/statistics.h"
@@ -50,10 +53,30 @@ double z_score(double sum_a, double sum2_a, double sum_b, double sum2_b, double 
     return std::abs(ma - mb) / std::sqrt((va + vb) / n);
 }
 
-/// Traces \p n rays stratified across the thread with both tracers and checks that
-/// their distributions agree: a two-sample chi-square test of the exit directions
-/// (bins with fewer than 20 rays in both pooled) and z-scores of the means.
-void expect_same_distribution(const CrossSection& cs, double theta_deg, int n) {
+/// The fibers of \p grid as the kernels read them.
+struct KernelScene {
+    std::vector<float> x, y, r, r2, inv_r;
+    lanes::Scene scene;
+    KernelScene(const CircleGrid& grid, const Optics& optics) {
+        for (const CircleGrid::Fiber& f : grid.fibers()) {
+            x.push_back(f.x), y.push_back(f.y), r.push_back(f.r);
+            r2.push_back(f.r * f.r), inv_r.push_back(1 / f.r);
+        }
+        scene = {{x.data(), y.data(), r.data(), r2.data(), inv_r.data(), int(x.size())},
+                 -2 * grid.extent(),
+                 optics.eta,
+                 optics.eta_p,
+                 optics.cos_theta,
+                 1000};
+    }
+};
+
+/// Traces \p n rays stratified across the thread with the scalar tracer and the lane
+/// tracer (or its generic kernel, whatever the CPU) and checks that their distributions
+/// agree: a two-sample chi-square test of the exit directions (bins with fewer than 40
+/// rays in both pooled) and z-scores of the means.
+void expect_same_distribution(const CrossSection& cs, double theta_deg, int n,
+                              bool generic = false) {
     const CircleGrid grid(cs);
     const LaneTracer lanes(grid);
     const Optics optics(1.55, theta_deg * std::numbers::pi / 180);
@@ -68,7 +91,11 @@ void expect_same_distribution(const CrossSection& cs, double theta_deg, int n) {
         rays[std::size_t(i)] = {y, keys.next_u32(), keys.next_u32()};
     }
     std::vector<RayPath> out(rays.size());
-    lanes.trace(optics, rays.data(), rays.size(), out.data(), 1000);
+    if (generic)
+        lanes::trace_generic(KernelScene(grid, optics).scene, rays.data(), rays.size(),
+                             out.data());
+    else
+        lanes.trace(optics, rays.data(), rays.size(), out.data(), 1000);
     for (const RayPath& p : out) lane.add(p);
 
     double chi2 = 0, pooled_a = 0, pooled_b = 0;
@@ -77,6 +104,7 @@ void expect_same_distribution(const CrossSection& cs, double theta_deg, int n) {
         pooled_a += scalar.hist[std::size_t(b)];
         pooled_b += lane.hist[std::size_t(b)];
         if (pooled_a + pooled_b < 40 && b + 1 < bins) continue;
+        if (pooled_a + pooled_b == 0) break;
         chi2 += (pooled_a - pooled_b) * (pooled_a - pooled_b) / (pooled_a + pooled_b);
         ++dof;
         pooled_a = pooled_b = 0;
@@ -119,6 +147,86 @@ TEST(LaneTracer, MatchesTheScalarTracerAtObliqueIncidence) {
     expect_same_distribution(single_circle(10), 60, 200'000);
 }
 
+/// The rough 3D trace, lanes against trace_rough_ray: a two-sample chi-square test of
+/// the exit directions in 18 theta x 36 phi bins (pooled as in the 2D test) and the means
+/// of chords and lengths.
+void expect_same_rough_distribution(const CrossSection& cs, double theta_deg,
+                                    double alpha, int n, bool generic = false) {
+    SCOPED_TRACE("theta_i " + std::to_string(theta_deg) + ", alpha "
+                 + std::to_string(alpha));
+    const CircleGrid grid(cs);
+    const LaneTracer lanes(grid);
+    const RoughOptics optics(1.55, theta_deg * std::numbers::pi / 180, alpha);
+    const float R = grid.extent();
+    constexpr int theta_bins = 18, phi_bins = 36;
+    std::vector<double> ha(theta_bins * phi_bins), hb(ha.size());
+    double ca = 0, ca2 = 0, cb = 0, cb2 = 0, la = 0, la2 = 0, lb = 0, lb2 = 0;
+    auto bin = [&](const RoughRayPath& p) {
+        const double u = (std::atan2(double(p.dy), double(p.dx)) + std::numbers::pi)
+                         / (2 * std::numbers::pi);
+        const double v =
+            (std::asin(std::clamp(double(p.dz), -1.0, 1.0)) + std::numbers::pi / 2)
+            / std::numbers::pi;
+        return std::min(theta_bins - 1, int(v * theta_bins)) * phi_bins
+               + std::min(phi_bins - 1, int(u * phi_bins));
+    };
+    Rng rng(42, 0), keys(43, 0);
+    std::vector<LaneRay> rays(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+        const float y = -R + 2 * R * float((i + 0.5) / n);
+        const RoughRayPath p = trace_rough_ray(grid, optics, y, rng, 1000);
+        if (p.fate == RayFate::Scattered) ha[std::size_t(bin(p))] += 1;
+        ca += p.chords, ca2 += double(p.chords) * p.chords;
+        la += p.length, la2 += double(p.length) * p.length;
+        rays[std::size_t(i)] = {y, keys.next_u32(), keys.next_u32()};
+    }
+    std::vector<RoughRayPath> out(rays.size());
+    if (generic) {
+        const KernelScene kernel(grid, Optics(1.55, 0));
+        const lanes::RoughScene scene{
+            kernel.scene.fibers, -2 * R,           optics.eta, optics.alpha,
+            optics.sin_theta,    optics.cos_theta, 1000};
+        lanes::trace_rough_generic(scene, rays.data(), rays.size(), out.data());
+    } else {
+        lanes.trace_rough(optics, rays.data(), rays.size(), out.data(), 1000);
+    }
+    for (const RoughRayPath& p : out) {
+        if (p.fate == RayFate::Scattered) hb[std::size_t(bin(p))] += 1;
+        cb += p.chords, cb2 += double(p.chords) * p.chords;
+        lb += p.length, lb2 += double(p.length) * p.length;
+    }
+    double chi2 = 0, pa = 0, pb = 0;
+    int dof = -1;
+    for (std::size_t b = 0; b < ha.size(); ++b) {
+        pa += ha[b], pb += hb[b];
+        if (pa + pb < 40 && b + 1 < ha.size()) continue;
+        if (pa + pb == 0) break;
+        chi2 += (pa - pb) * (pa - pb) / (pa + pb);
+        ++dof;
+        pa = pb = 0;
+    }
+    ASSERT_GT(dof, 20);
+    EXPECT_GT(test::gamma_q(0.5 * dof, 0.5 * chi2), 1e-4)
+        << "chi2 " << chi2 << " with " << dof << " dof";
+    EXPECT_LT(z_score(ca, ca2, cb, cb2, n), 4.5);
+    EXPECT_LT(z_score(la, la2, lb, lb2, n), 4.5);
+}
+
+TEST(LaneTracer, RoughFibersMatchTheScalarRoughTracer) {
+    expect_same_rough_distribution(packing(1, 13), 0, 0.1, 200'000);
+    expect_same_rough_distribution(packing(1, 14), 30, 0.3, 200'000);
+    expect_same_rough_distribution(single_circle(10), 45, 0.2, 200'000);
+    // Smooth, in 3D: every ray leaves on the specular cone, theta_o = -25 degrees, in the
+    // middle of a theta bin (not on an edge, where rounding would pick the bin).
+    expect_same_rough_distribution(packing(2, 15), 25, 0, 200'000);
+}
+
+TEST(LaneTracer, TheGenericKernelsMatchTheScalarTracers) {
+    expect_same_distribution(packing(1, 11), 0, 200'000, true);
+    expect_same_distribution(packing(0.5, 12), 30, 100'000, true);
+    expect_same_rough_distribution(packing(1, 16), 10, 0.1, 100'000, true);
+}
+
 // A ray's path is a function of its key: traced alone or among others, in any lane.
 TEST(LaneTracer, ARaysResultDependsOnItsKeyAlone) {
     const CircleGrid grid(packing(1, 9));
@@ -137,30 +245,33 @@ TEST(LaneTracer, ARaysResultDependsOnItsKeyAlone) {
     }
 }
 
-// The AVX2 kernel (where the CPU has it) and the generic one compute the same bits, so
-// a run's bytes do not depend on the machine's vector width.
-TEST(LaneTracer, TheAvx2AndGenericKernelsAgreeToTheBit) {
-    if (!LaneTracer::uses_avx2()) GTEST_SKIP() << "this CPU has no AVX2";
+// The AVX2 kernel (where the CPU has it) fuses products and sums, the generic one does
+// not: the same paths up to rounding (a rounding now and then flips a Fresnel choice,
+// and a path that differs once differs from then on), and each kernel the same bits
+// every time.
+TEST(LaneTracer, TheAvx2AndGenericKernelsTraceTheSamePaths) {
+    if (!LaneTracer::uses_avx2()) GTEST_SKIP() << "this CPU has no AVX2 and FMA";
     const CircleGrid grid(packing(1, 10));
-    std::vector<float> x, y, r, r2, inv_r;
-    for (const CircleGrid::Fiber& f : grid.fibers()) {
-        x.push_back(f.x), y.push_back(f.y), r.push_back(f.r);
-        r2.push_back(f.r * f.r), inv_r.push_back(1 / f.r);
-    }
-    const Optics optics(1.55, 0.5);
-    const lanes::Scene scene{x.data(),           y.data(),     r.data(),
-                             r2.data(),          inv_r.data(), int(x.size()),
-                             -2 * grid.extent(), optics.eta,   optics.eta_p,
-                             optics.cos_theta,   1000};
+    const KernelScene kernel(grid, Optics(1.55, 0.5));
+    const lanes::Scene& scene = kernel.scene;
     std::vector<LaneRay> rays;
     Rng keys(2, 0);
     for (int i = 0; i < 5000; ++i)
         rays.push_back(
             {-10 + 20 * keys.uniform_float(), keys.next_u32(), keys.next_u32()});
-    std::vector<RayPath> a(rays.size()), b(rays.size());
+    std::vector<RayPath> a(rays.size()), b(rays.size()), again(rays.size());
     lanes::trace_avx2(scene, rays.data(), rays.size(), a.data());
     lanes::trace_generic(scene, rays.data(), rays.size(), b.data());
-    for (std::size_t i = 0; i < rays.size(); ++i) ASSERT_TRUE(same(a[i], b[i])) << i;
+    lanes::trace_avx2(scene, rays.data(), rays.size(), again.data());
+    int same_path = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        ASSERT_TRUE(same(a[i], again[i])) << i;
+        same_path += a[i].fate == b[i].fate && a[i].chords == b[i].chords
+                     && std::abs(a[i].dx - b[i].dx) < 1e-3f
+                     && std::abs(a[i].dy - b[i].dy) < 1e-3f
+                     && std::abs(a[i].length - b[i].length) < 1e-3f * (1 + b[i].length);
+    }
+    EXPECT_GT(same_path, 0.95 * double(rays.size()));  // 97.9 % when written
 }
 
 }  // namespace loom::sim2d

@@ -1,119 +1,14 @@
 #pragma once
 
 // The lane tracer's kernel (lane_tracer.h), included by lane_kernel_avx2.cpp (built
-// with -mavx2) and lane_kernel_generic.cpp (the baseline ISA) with LOOM_LANE_KERNEL
-// naming the function. Both are built with -ffp-contract=off and use only correctly
-// rounded operations (no reciprocal estimates), so they compute the same bits.
+// with -mavx2 -mfma, products and sums fused) and lane_kernel_generic.cpp (the baseline
+// ISA, no fusing) with LOOM_LANE_KERNEL naming the function.
 
-#include <cstdint>
-#include <limits>
-
-#ifdef __SSE2__
-#include <immintrin.h>
-#endif
-
-#include <loom/sim2d/lane_tracer.h>
+#include "lane_simd.h"
 
 namespace loom::sim2d::lanes {
-namespace {
-
-constexpr int W = 8;
-using V = float __attribute__((vector_size(32)));
-using I = std::int32_t __attribute__((vector_size(32)));
-using U = std::uint32_t __attribute__((vector_size(32)));
-
-V splat(float x) {
-    return V{x, x, x, x, x, x, x, x};
-}
-I splat_i(std::int32_t x) {
-    return I{x, x, x, x, x, x, x, x};
-}
-
-V vsqrt(V x) {
-#if defined(__AVX__)
-    return V(_mm256_sqrt_ps(__m256(x)));
-#elif defined(__SSE2__)
-    __m128 lo, hi;
-    __builtin_memcpy(&lo, &x, 16);
-    __builtin_memcpy(&hi, reinterpret_cast<const char*>(&x) + 16, 16);
-    lo = _mm_sqrt_ps(lo);
-    hi = _mm_sqrt_ps(hi);
-    V r;
-    __builtin_memcpy(&r, &lo, 16);
-    __builtin_memcpy(reinterpret_cast<char*>(&r) + 16, &hi, 16);
-    return r;
-#else
-    V r;
-    for (int l = 0; l < W; ++l) r[l] = __builtin_sqrtf(x[l]);
-    return r;
-#endif
-}
-
-V vmax(V a, V b) {
-    return a > b ? a : b;
-}
-
-/// One bit per lane whose mask is set.
-unsigned bits(I m) {
-#if defined(__AVX__)
-    return unsigned(_mm256_movemask_ps(__m256(m)));
-#else
-    unsigned b = 0;
-    for (int l = 0; l < W; ++l) b |= unsigned(m[l] < 0) << l;
-    return b;
-#endif
-}
-
-bool any(I m) {
-    return bits(m) != 0;
-}
-
-/// A 32-bit integer hash (Wellons' lowbias32).
-U mix(U x) {
-    x ^= x >> 16;
-    x *= 0x7feb352du;
-    x ^= x >> 15;
-    x *= 0x846ca68bu;
-    x ^= x >> 16;
-    return x;
-}
-
-/// The counter-th uniform number in [0, 1) of the streams keyed (lo, hi).
-V uniform(U lo, U hi, U counter) {
-    const U x = mix(mix(lo ^ (counter * 0x9e3779b9u)) ^ hi);
-    return __builtin_convertvector(I(x >> 8), V) * 0x1p-24f;
-}
-
-/// Fresnel reflectance of a dielectric entered from outside (cos_i in (0, 1], eta > 1:
-/// no total internal reflection), as fresnel_dielectric, with its two quotients over
-/// one division.
-V fresnel(V cos_i, float eta) {
-    cos_i = cos_i > 1 ? splat(1) : cos_i;
-    const V sin2_t = (1 - cos_i * cos_i) * (1 / (eta * eta));
-    const V cos_t = vsqrt(vmax(1 - sin2_t, splat(0)));
-    const V a = eta * cos_i - cos_t, b = eta * cos_i + cos_t;  // parallel: a / b
-    const V c = cos_i - eta * cos_t, d = cos_i + eta * cos_t;  // perpendicular: c / d
-    return (a * a * (d * d) + c * c * (b * b)) / (b * b * (d * d) * 2);
-}
-
-/// The unit outward normal of the circle (cx, cy) of radius r (1 / r: inv_r) at the
-/// point (px, py), which lies on it up to rounding, and the point moved onto the circle
-/// (snap_to_circle): the normal (p - c) / r made unit by one Newton step, exact to
-/// float rounding, without the latency of a square root and a division.
-void snap(V cx, V cy, V r, V inv_r, V& px, V& py, V& nx, V& ny) {
-    nx = (px - cx) * inv_r;
-    ny = (py - cy) * inv_r;
-    const V fix = 1.5f - 0.5f * (nx * nx + ny * ny);
-    nx *= fix;
-    ny *= fix;
-    px = cx + r * nx;
-    py = cy + r * ny;
-}
-
-}  // namespace
 
 void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPath* out) {
-    const float inf = std::numeric_limits<float>::infinity();
     const float k_in = 1 / s.eta_p;
     // Lane state: position, direction, the normal where it stands and the fiber it is
     // in (or last left) with its radius and inverse, the path length inside, inside or
@@ -161,38 +56,10 @@ void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPat
         // Outside: the nearest fiber ahead, every fiber tested in all lanes.
         const I outside = active & ~inside;
         if (any(outside)) {
-            // Only the nearest distance and its fiber are carried through the loop (the
-            // fiber's centre and radius are looked up after it), in two accumulators,
-            // even and odd fibers, so that two compare-and-select chains overlap.
-            V best0 = splat(inf), best1 = splat(inf);
-            I id0 = splat_i(-1), id1 = splat_i(-1);
-            const auto test = [&](int j, V& best, I& id) {
-                const V qx = s.x[j] - ox, qy = s.y[j] - oy;
-                const V qd = qx * dx + qy * dy;
-                const V c = qx * qx + qy * qy - s.r2[j];
-                const V disc = qd * qd - c;
-                const V root = qd - vsqrt(vmax(disc, splat(0)));
-                const I ok =
-                    (disc >= 0) & (qd > 0) & (c >= 0) & (exclude != j) & (root < best);
-                best = ok ? root : best;
-                id = ok ? splat_i(j) : id;
-            };
-            int j = 0;
-            for (; j + 1 < s.fibers; j += 2) {
-                test(j, best0, id0);
-                test(j + 1, best1, id1);
-            }
-            if (j < s.fibers) test(j, best0, id0);
-            // The nearer of the two; on a tie the lower fiber index, as one chain would.
-            const I second =
-                (best1 < best0) | ((best1 == best0) & (id1 < id0) & (id1 >= 0));
-            const V best = second ? best1 : best0;
-            const I id = second ? id1 : id0;
-            V bx, by, br, binv;
-            for (int l = 0; l < W; ++l) {
-                const int f = id[l] < 0 ? 0 : id[l];
-                bx[l] = s.x[f], by[l] = s.y[f], br[l] = s.r[f], binv[l] = s.inv_r[f];
-            }
+            V best, bx, by, br, binv;
+            I id;
+            nearest(s.fibers, ox, oy, dx, dy, exclude, best, id);
+            fiber_of(s.fibers, id, bx, by, br, binv);
             const I hit = outside & (id >= 0);
             finish(g, outside & ~hit,
                    RayFate::Scattered);  // left the thread (or missed it)
@@ -258,16 +125,7 @@ void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPat
         return true;
     };
 
-    // Two groups of lanes in turn: their dependent chains (square roots, divisions)
-    // overlap in the out-of-order window, one group's where the other's wait.
-    Lanes a, b;
-    fill(a);
-    fill(b);
-    for (bool more = true; more;) {
-        const bool more_a = step(a);
-        const bool more_b = step(b);
-        more = more_a || more_b;
-    }
+    run_two_groups<Lanes>(fill, step);
 }
 
 }  // namespace loom::sim2d::lanes

@@ -12,21 +12,37 @@ LaneTracer::LaneTracer(const CircleGrid& grid) : m_start(-2 * grid.extent()) {
     }
 }
 
+lanes::Fibers LaneTracer::fibers() const {
+    return {m_x.data(),  m_y.data(),     m_r.data(),
+            m_r2.data(), m_inv_r.data(), int(m_x.size())};
+}
+
 bool LaneTracer::uses_avx2() {
-    static const bool avx2 = __builtin_cpu_supports("avx2");
+    static const bool avx2 =
+        __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
     return avx2;
 }
 
 void LaneTracer::trace(const Optics& optics, const LaneRay* rays, std::size_t n,
                        RayPath* out, int max_interactions) const {
-    const lanes::Scene scene{m_x.data(),       m_y.data(),      m_r.data(),
-                             m_r2.data(),      m_inv_r.data(),  int(m_x.size()),
-                             m_start,          optics.eta,      optics.eta_p,
-                             optics.cos_theta, max_interactions};
+    const lanes::Scene scene{fibers(),     m_start,          optics.eta,
+                             optics.eta_p, optics.cos_theta, max_interactions};
     if (uses_avx2())
         lanes::trace_avx2(scene, rays, n, out);
     else
         lanes::trace_generic(scene, rays, n, out);
+}
+
+void LaneTracer::trace_rough(const RoughOptics& optics, const LaneRay* rays,
+                             std::size_t n, RoughRayPath* out,
+                             int max_interactions) const {
+    const lanes::RoughScene scene{fibers(),        m_start,          optics.eta,
+                                  optics.alpha,    optics.sin_theta, optics.cos_theta,
+                                  max_interactions};
+    if (uses_avx2())
+        lanes::trace_rough_avx2(scene, rays, n, out);
+    else
+        lanes::trace_rough_generic(scene, rays, n, out);
 }
 
 }  // namespace loom::sim2d

@@ -108,7 +108,7 @@ struct Traced {
 struct Sections {
     std::vector<CrossSection> sections;
     std::vector<std::unique_ptr<CircleGrid>> grids;
-    /// The lane tracer of each section it suits (2D trace only), else null.
+    /// The lane tracer of each section it suits, else null.
     std::vector<std::unique_ptr<LaneTracer>> lanes;
 };
 
@@ -137,7 +137,7 @@ Sections build_sections(const Sim2dParams& p, std::size_t radius_index,
                 {p.thread_radius, p.fiber_radii[radius_index], p.gap, p.attempts}, rng);
         }
         s.grids[c] = std::make_unique<CircleGrid>(cs);
-        if (p.theta_bins == 0 && LaneTracer::suits(*s.grids[c]))
+        if (LaneTracer::suits(*s.grids[c]))
             s.lanes[c] = std::make_unique<LaneTracer>(*s.grids[c]);
         s.sections[c] = std::move(cs);
     });
@@ -312,6 +312,7 @@ Sim2dTallies trace_tallies(const Sim2dParams& p, const Shard& shard,
                     constexpr std::size_t chunk = 1024;
                     LaneRay starts[chunk];
                     RayPath paths[chunk];
+                    RoughRayPath rough_paths[chunk];
                     for (long long i = batch; i < p.rays;) {
                         std::size_t m = 0;
                         for (; m < chunk && i < p.rays; ++m, i += units.batches) {
@@ -319,10 +320,20 @@ Sim2dTallies trace_tallies(const Sim2dParams& p, const Shard& shard,
                             starts[m].key_lo = rng.next_u32();
                             starts[m].key_hi = rng.next_u32();
                         }
-                        lanes->trace(optics, starts, m, paths, p.max_interactions);
-                        for (const RayPath& r : std::span(paths, m))
-                            add_path({r.fate, bin_of(r.dx, r.dy, p.bins),
-                                      r.length * optics.inv_cos_theta_t, r.chords});
+                        if (rough) {
+                            lanes->trace_rough(rough_optics, starts, m, rough_paths,
+                                               p.max_interactions);
+                            for (const RoughRayPath& r : std::span(rough_paths, m))
+                                add_path({r.fate,
+                                          theta_bin_of(r.dz, p.theta_bins) * p.bins
+                                              + bin_of(r.dx, r.dy, p.bins),
+                                          r.length, r.chords});
+                        } else {
+                            lanes->trace(optics, starts, m, paths, p.max_interactions);
+                            for (const RayPath& r : std::span(paths, m))
+                                add_path({r.fate, bin_of(r.dx, r.dy, p.bins),
+                                          r.length * optics.inv_cos_theta_t, r.chords});
+                        }
                     }
                 } else {
                     for (long long i = batch; i < p.rays; i += units.batches) {
