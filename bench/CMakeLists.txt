@@ -1,4 +1,4 @@
-add_executable(loom_bench chiang_bench.cpp fit_bench.cpp sim2d_bench.cpp)
+add_executable(loom_bench chiang_bench.cpp fit_bench.cpp sim2d_bench.cpp sim2d_yardstick.h)
 target_link_libraries(loom_bench PRIVATE loom_fiber loom_fit loom_sim2d benchmark::benchmark_main
     loom_warnings)
 

@@ -2,6 +2,7 @@
 // supplement's Fig. 5 (R = 10, d = 0.05, M = 20000). Six sigma_a are tallied per ray in a
 // real run; here only the trace is timed (bench/BENCHMARKS.md has the whole-run numbers).
 
+#include <algorithm>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -10,6 +11,8 @@
 #include <loom/sim2d/lane_tracer.h>
 #include <loom/sim2d/rough_tracer.h>
 #include <loom/sim2d/tracer.h>
+
+#include "sim2d_yardstick.h"
 
 namespace {
 
@@ -52,6 +55,25 @@ void BM_Sim2dTrace(benchmark::State& state) {
 }
 BENCHMARK(BM_Sim2dTrace)
     ->Name("sim2d/trace/r")
+    ->Arg(4)
+    ->Arg(5)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(40)
+    ->Arg(100);
+
+/// The yardstick (sim2d_yardstick.h: plain scalar double precision) on the same packings
+/// and rays; the argument is r in tenths.
+void BM_Sim2dYardstick(benchmark::State& state) {
+    const bench::YardstickTracer tracer(section(double(state.range(0)) / 10));
+    struct Path {
+        int chords;
+    };
+    time_rays(state,
+              [&](float y, Rng& rng) { return Path{std::max(0, tracer.trace(y, rng))}; });
+}
+BENCHMARK(BM_Sim2dYardstick)
+    ->Name("sim2d/yardstick/r")
     ->Arg(4)
     ->Arg(5)
     ->Arg(10)
