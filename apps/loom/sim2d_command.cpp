@@ -3,6 +3,7 @@
 // of such a run, and loom merge, the parts added up into the run's result.
 
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -227,35 +228,36 @@ std::string first_difference(const nlohmann::json& a, const nlohmann::json& b) {
 void merge(const MergeArgs& a) {
     if (!a.out.empty()) check_output_file(a.out);
     if (!a.plot.empty()) check_plot_file(a.plot);
-    std::vector<io::Sim2dPart> parts;
+    // One part in memory at a time: each is checked against the first and added.
+    std::optional<io::Sim2dPart> first;
+    std::optional<sim2d::TallyMerger> merger;
     for (const std::string& path : a.parts) {
         io::Sim2dPart part = io::read_sim2d_part(path);
-        if (!parts.empty()) {
-            const io::Sim2dPart& first = parts.front();
-            const auto kind = [](const io::Sim2dPart& x) {
-                return x.params.theta_bins > 0 ? "sim3d" : "sim2d";
-            };
-            require(kind(part) == kind(first),
-                    fmt::format("a {} part among the {} parts of {}", kind(part),
-                                kind(first), a.parts[0]),
-                    path);
-            require(part.params_json == first.params_json,
-                    fmt::format("a part of another run than {}: '{}' differs", a.parts[0],
-                                first_difference(first.params_json, part.params_json)),
-                    path);
-            require(part.fibers_label == first.fibers_label,
-                    fmt::format("a part of another run than {}", a.parts[0]), path);
+        if (!first) {
+            merger.emplace(part.params);
+            merger->add(part.tallies);
+            part.tallies = {};
+            first = std::move(part);
+            continue;
         }
-        parts.push_back(std::move(part));
+        const auto kind = [](const io::Sim2dPart& x) {
+            return x.params.theta_bins > 0 ? "sim3d" : "sim2d";
+        };
+        require(kind(part) == kind(*first),
+                fmt::format("a {} part among the {} parts of {}", kind(part),
+                            kind(*first), a.parts[0]),
+                path);
+        // The params hold everything a run depends on, its "fibers" label too.
+        require(part.params_json == first->params_json,
+                fmt::format("a part of another run than {}: '{}' differs", a.parts[0],
+                            first_difference(first->params_json, part.params_json)),
+                path);
+        merger->add(part.tallies);
     }
-    const sim2d::Sim2dParams params = parts.front().params;
-    const std::string label = parts.front().fibers_label;
-    std::vector<sim2d::Sim2dTallies> tallies;
-    for (io::Sim2dPart& part : parts) tallies.push_back(std::move(part.tallies));
-    const sim2d::Sim2dRun run =
-        sim2d::normalise(params, sim2d::merge_tallies(params, std::move(tallies)));
-    JsonOutput json(io::sim2d_to_json(params, label, run).dump() + "\n", a.out,
-                    !a.plot.empty(), "merge");
+    const sim2d::Sim2dParams& params = first->params;
+    const sim2d::Sim2dRun run = sim2d::normalise(params, merger->finish());
+    JsonOutput json(io::sim2d_to_json(params, first->fibers_label, run).dump() + "\n",
+                    a.out, !a.plot.empty(), "merge");
     spdlog::info("merged {} parts: {} results", a.parts.size(), run.results.size());
     if (!a.plot.empty()) plot(json.path(), a.plot, params);
 }

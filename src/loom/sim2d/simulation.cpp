@@ -416,86 +416,98 @@ Sim2dRun normalise(const Sim2dParams& p, const Sim2dTallies& tallies) {
     return run;
 }
 
-Sim2dTallies merge_tallies(const Sim2dParams& p, std::vector<Sim2dTallies> parts) {
-    require(!parts.empty(), "no parts to merge", "merge");
-    const int count = parts.front().shard.count;
-    std::vector<int> seen(std::size_t(count) + 1, 0);
-    for (const Sim2dTallies& part : parts) {
-        part.shard.validate();
-        require(part.shard.count == count,
-                fmt::format("shard {}/{} among parts of {} shards", part.shard.index,
-                            part.shard.count, count),
-                "merge");
-        require(++seen[std::size_t(part.shard.index)] == 1,
-                fmt::format("shard {}/{} is given twice", part.shard.index, count),
-                "merge");
-        require(part.complete,
-                fmt::format("shard {}/{} did not finish (interrupted): run it again",
-                            part.shard.index, count),
-                "merge");
-    }
-    for (int k = 1; k <= count; ++k)
-        require(seen[std::size_t(k)] == 1,
-                fmt::format("shard {}/{} is missing", k, count), "merge");
+TallyMerger::TallyMerger(const Sim2dParams& params) : m_params(params) {}
 
+void TallyMerger::add(const Sim2dTallies& part) {
+    part.shard.validate();
+    if (m_count == 0) {
+        m_count = part.shard.count;
+        m_seen.assign(std::size_t(m_count) + 1, false);
+    }
+    const int count = m_count;
+    require(part.shard.count == count,
+            fmt::format("shard {}/{} among parts of {} shards", part.shard.index,
+                        part.shard.count, count),
+            "merge");
+    require(!m_seen[std::size_t(part.shard.index)],
+            fmt::format("shard {}/{} is given twice", part.shard.index, count), "merge");
+    m_seen[std::size_t(part.shard.index)] = true;
+    require(part.complete,
+            fmt::format("shard {}/{} did not finish (interrupted): run it again",
+                        part.shard.index, count),
+            "merge");
+
+    const Sim2dParams& p = m_params;
     const TallyShape shape(p);
     const std::size_t n_radii =
         p.fibers == FiberSource::Random ? p.fiber_radii.size() : 1;
     const std::size_t n_settings = n_radii * p.theta_i_deg.size();
     const std::size_t configs = std::size_t(p.effective_configs());
-    // Every part's shapes first: what is allocated below is no larger than a part.
-    for (const Sim2dTallies& part : parts) {
-        const std::string at = fmt::format("shard {}/{}", part.shard.index, count);
-        require(part.settings.size() == n_settings && part.sections.size() == n_radii,
-                fmt::format("{}: {} settings, the parameters give {}", at,
-                            part.settings.size(), n_settings),
-                "merge");
-        for (const SettingTally& t : part.settings)
-            require(
-                shape.fits(t),
+    // The part's shapes first: what is allocated below is no larger than the part.
+    const std::string at = fmt::format("shard {}/{}", part.shard.index, count);
+    require(part.settings.size() == n_settings && part.sections.size() == n_radii,
+            fmt::format("{}: {} settings, the parameters give {}", at,
+                        part.settings.size(), n_settings),
+            "merge");
+    for (const SettingTally& t : part.settings)
+        require(shape.fits(t),
                 fmt::format("{}: tallies of another size than the parameters give", at),
                 "merge");
-        for (const auto& row : part.sections)
-            require(row.size() == configs,
-                    fmt::format("{}: {} packings, the parameters give {}", at, row.size(),
-                                configs),
-                    "merge");
+    for (const auto& row : part.sections)
+        require(row.size() == configs,
+                fmt::format("{}: {} packings, the parameters give {}", at, row.size(),
+                            configs),
+                "merge");
+    if (m_total.settings.empty()) {
+        m_total.settings.assign(n_settings, shape.zero());
+        m_total.sections.assign(n_radii,
+                                std::vector<std::optional<SectionStats>>(configs));
     }
-    Sim2dTallies out;
-    out.shard = {1, 1};
-    out.settings.assign(n_settings, shape.zero());
-    out.sections.assign(n_radii, std::vector<std::optional<SectionStats>>(configs));
-    for (const Sim2dTallies& part : parts) {
-        for (std::size_t i = 0; i < n_settings; ++i)
-            add(out.settings[i], part.settings[i]);
-        for (std::size_t ri = 0; ri < n_radii; ++ri)
-            for (std::size_t c = 0; c < configs; ++c) {
-                const auto& mine = part.sections[ri][c];
-                auto& merged = out.sections[ri][c];
-                if (!mine) continue;
-                // Two parts that traced one packing built the same one.
-                require(!merged
-                            || (merged->fibers == mine->fibers
-                                && merged->packing_fraction == mine->packing_fraction),
-                        fmt::format("the parts disagree on packing {} of fiber radius {}",
-                                    c + 1, ri + 1),
-                        "merge");
-                merged = mine;
-            }
-    }
+    for (std::size_t i = 0; i < n_settings; ++i)
+        sim2d::add(m_total.settings[i], part.settings[i]);
     for (std::size_t ri = 0; ri < n_radii; ++ri)
-        for (std::size_t c = 0; c < configs; ++c)
+        for (std::size_t c = 0; c < configs; ++c) {
+            const auto& mine = part.sections[ri][c];
+            auto& merged = m_total.sections[ri][c];
+            if (!mine) continue;
+            // Two parts that traced one packing built the same one.
+            require(!merged
+                        || (merged->fibers == mine->fibers
+                            && merged->packing_fraction == mine->packing_fraction),
+                    fmt::format("the parts disagree on packing {} of fiber radius {}",
+                                c + 1, ri + 1),
+                    "merge");
+            merged = mine;
+        }
+}
+
+Sim2dTallies TallyMerger::finish() {
+    require(m_count > 0, "no parts to merge", "merge");
+    for (int k = 1; k <= m_count; ++k)
+        require(m_seen[std::size_t(k)], fmt::format("shard {}/{} is missing", k, m_count),
+                "merge");
+    for (std::size_t ri = 0; ri < m_total.sections.size(); ++ri)
+        for (std::size_t c = 0; c < m_total.sections[ri].size(); ++c)
             require(
-                out.sections[ri][c].has_value(),
+                m_total.sections[ri][c].has_value(),
                 fmt::format("no part built packing {} of fiber radius {}", c + 1, ri + 1),
                 "merge");
-    const std::uint64_t expected = std::uint64_t(configs) * std::uint64_t(p.rays);
-    for (const SettingTally& t : out.settings)
+    const std::uint64_t expected =
+        std::uint64_t(m_params.effective_configs()) * std::uint64_t(m_params.rays);
+    for (const SettingTally& t : m_total.settings)
         require(t.rays == expected,
                 fmt::format("the parts hold {} rays of a setting, the parameters give {}",
                             t.rays, expected),
                 "merge");
-    return out;
+    m_total.shard = {1, 1};
+    m_total.complete = true;
+    return std::move(m_total);
+}
+
+Sim2dTallies merge_tallies(const Sim2dParams& p, const std::vector<Sim2dTallies>& parts) {
+    TallyMerger merger(p);
+    for (const Sim2dTallies& part : parts) merger.add(part);
+    return merger.finish();
 }
 
 Sim2dRun simulate(const Sim2dParams& p, const std::atomic<bool>* stop) {

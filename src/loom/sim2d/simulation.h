@@ -122,10 +122,29 @@ Sim2dTallies trace_tallies(const Sim2dParams& params, const Shard& shard,
 /// distributions normalised by the rays traced, as simulate() returns them.
 Sim2dRun normalise(const Sim2dParams& params, const Sim2dTallies& tallies);
 
-/// \brief The tallies of the whole run from its N shards in any order: integer sums, so
-/// exactly those of the unsharded run. Throws Error for a part of another shard count,
-/// a duplicated or missing shard, an incomplete part, or tallies of other shapes.
-Sim2dTallies merge_tallies(const Sim2dParams& params, std::vector<Sim2dTallies> parts);
+/// \brief Adds up the N shards of a run, in any order, one at a time (it holds the total
+/// and no part): integer sums, so exactly the unsharded run's tallies.
+class TallyMerger {
+public:
+    explicit TallyMerger(const Sim2dParams& params);
+    /// Adds \p part. Throws Error for a part of another shard count than the first, a
+    /// shard given twice, an incomplete part, tallies of another shape than the
+    /// parameters give, or a packing two parts built differently.
+    void add(const Sim2dTallies& part);
+    /// The whole run's tallies. Throws Error for a missing shard, a packing no part
+    /// built, or rays that do not add up to the parameters' count.
+    Sim2dTallies finish();
+
+private:
+    Sim2dParams m_params;
+    int m_count = 0;
+    std::vector<bool> m_seen;
+    Sim2dTallies m_total;
+};
+
+/// All of \p parts through a TallyMerger.
+Sim2dTallies merge_tallies(const Sim2dParams& params,
+                           const std::vector<Sim2dTallies>& parts);
 
 /// \brief Runs the cross-section simulation: for every fiber radius (or the single or
 /// given section) and every theta_i, traces `configs` x `rays` rays, tallying every
