@@ -249,18 +249,22 @@ Sim2dTallies trace_tallies(const Sim2dParams& p, const Shard& shard,
             const double theta = p.theta_i_deg[ti] * std::numbers::pi / 180;
             const Optics optics(p.eta, theta);
             const RoughOptics rough_optics(p.eta, theta, p.roughness);
-            auto trace = [&](const CircleGrid& grid, float y, Rng& rng) {
-                if (!rough) {
-                    RayPath r = trace_ray(grid, optics, y, rng, p.max_interactions);
-                    return Traced{r.fate, bin_of(r.dx, r.dy, p.bins),
-                                  r.length * optics.inv_cos_theta_t, r.chords};
-                }
-                RoughRayPath r =
-                    trace_rough_ray(grid, rough_optics, y, rng, p.max_interactions);
+            // What the tally needs of a 2D or a 3D path, from either tracer.
+            auto traced_2d = [&](const RayPath& r) {
+                return Traced{r.fate, bin_of(r.dx, r.dy, p.bins),
+                              r.length * optics.inv_cos_theta_t, r.chords};
+            };
+            auto traced_3d = [&](const RoughRayPath& r) {
                 return Traced{r.fate,
                               theta_bin_of(r.dz, p.theta_bins) * p.bins
                                   + bin_of(r.dx, r.dy, p.bins),
                               r.length, r.chords};
+            };
+            auto trace = [&](const CircleGrid& grid, float y, Rng& rng) {
+                return rough ? traced_3d(trace_rough_ray(grid, rough_optics, y, rng,
+                                                         p.max_interactions))
+                             : traced_2d(
+                                 trace_ray(grid, optics, y, rng, p.max_interactions));
             };
             const std::uint64_t setting = ri * p.theta_i_deg.size() + ti;
             tbb::enumerable_thread_specific<SettingTally> tallies(shape.zero());
@@ -324,15 +328,11 @@ Sim2dTallies trace_tallies(const Sim2dParams& p, const Shard& shard,
                             lanes->trace_rough(rough_optics, starts, m, rough_paths,
                                                p.max_interactions);
                             for (const RoughRayPath& r : std::span(rough_paths, m))
-                                add_path({r.fate,
-                                          theta_bin_of(r.dz, p.theta_bins) * p.bins
-                                              + bin_of(r.dx, r.dy, p.bins),
-                                          r.length, r.chords});
+                                add_path(traced_3d(r));
                         } else {
                             lanes->trace(optics, starts, m, paths, p.max_interactions);
                             for (const RayPath& r : std::span(paths, m))
-                                add_path({r.fate, bin_of(r.dx, r.dy, p.bins),
-                                          r.length * optics.inv_cos_theta_t, r.chords});
+                                add_path(traced_2d(r));
                         }
                     }
                 } else {
