@@ -10,46 +10,12 @@ namespace loom::sim2d::lanes {
 
 void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPath* out) {
     const float k_in = 1 / s.eta_p;
-    // Lane state: position, direction, the normal where it stands and the fiber it is
-    // in (or last left) with its radius and inverse, the path length inside, inside or
-    // not, the fiber to skip, counters, its stream and its ray (-1: idle).
-    struct Lanes {
-        V ox, oy, dx, dy, nx, ny, fx, fy, fr, finv, length;
-        I inside, exclude, events, chords, ray;
-        U key_lo, key_hi, counter;
-    };
-    std::size_t next = 0;
-    auto start = [&](Lanes& g, int l) {
-        if (next == n) {
-            g.ray[l] = -1;
-            return;
-        }
-        const LaneRay& r = rays[next];
-        g.ox[l] = s.start, g.oy[l] = r.y, g.dx[l] = 1, g.dy[l] = 0, g.length[l] = 0;
-        g.inside[l] = 0, g.exclude[l] = -1, g.events[l] = 0, g.chords[l] = 0;
-        g.key_lo[l] = r.key_lo, g.key_hi[l] = r.key_hi, g.counter[l] = 0;
-        g.ray[l] = std::int32_t(next++);
-    };
-    auto finish = [&](Lanes& g, I done, RayFate fate_if_scattered) {
-        for (unsigned b = bits(done); b != 0; b &= b - 1) {
-            const int l = __builtin_ctz(b);
-            RayFate fate = fate_if_scattered;
-            if (fate == RayFate::Scattered && g.events[l] == 0)
-                fate = RayFate::Unscattered;
-            out[g.ray[l]] = {fate, g.dx[l], g.dy[l], g.length[l], g.chords[l]};
-            start(g, l);
-        }
-    };
-    auto fill = [&](Lanes& g) {
-        g = Lanes{};
-        for (int l = 0; l < W; ++l) start(g, l);
-    };
-
+    RayPool<RayPath> pool{rays, n, out, s.start, 1, 0};
     const I max_events = splat_i(s.max_interactions);
     // One round of every lane of a group: false once the group is idle.
     auto step = [&](Lanes& g) {
-        auto& [ox, oy, dx, dy, nx, ny, fx, fy, fr, finv, length, inside, exclude, events,
-               chords, ray, key_lo, key_hi, counter] = g;
+        auto& [ox, oy, dx, dy, dz, nx, ny, fx, fy, fr, finv, length, inside, exclude,
+               events, chords, ray, key_lo, key_hi, counter] = g;
         const I active = ray >= 0;
         if (!any(active)) return false;
 
@@ -61,11 +27,11 @@ void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPat
             nearest(s.fibers, ox, oy, dx, dy, exclude, best, id);
             fiber_of(s.fibers, id, bx, by, br, binv);
             const I hit = outside & (id >= 0);
-            finish(g, outside & ~hit,
-                   RayFate::Scattered);  // left the thread (or missed it)
+            pool.finish(g, outside & ~hit,
+                        RayFate::Scattered);  // left the thread (or missed it)
             events = hit ? events + 1 : events;
             const I lost = hit & (events > max_events);
-            finish(g, lost, RayFate::Lost);
+            pool.finish(g, lost, RayFate::Lost);
             const I go = hit & ~lost;
             if (any(go)) {
                 V px = ox + best * dx, py = oy + best * dy, mx, my;
@@ -102,7 +68,7 @@ void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPat
             chords = in ? chords + 1 : chords;
             events = in ? events + 1 : events;
             const I lost = in & (events > max_events);
-            finish(g, lost, RayFate::Lost);
+            pool.finish(g, lost, RayFate::Lost);
             const I go = in & ~lost;
             ox = go ? px : ox, oy = go ? py : oy, nx = go ? mx : nx, ny = go ? my : ny;
             const V cos_in = dx * nx + dy * ny;
@@ -125,7 +91,7 @@ void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPat
         return true;
     };
 
-    run_two_groups<Lanes>(fill, step);
+    pool.run(step);
 }
 
 }  // namespace loom::sim2d::lanes

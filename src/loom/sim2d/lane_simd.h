@@ -6,8 +6,10 @@
 // query. Only correctly rounded operations (no reciprocal estimates, whose bits differ
 // between CPU makers), so a kernel computes the same bits on every CPU it runs on.
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #ifdef __SSE2__
 #include <immintrin.h>
@@ -151,21 +153,73 @@ void fiber_of(const Fibers& f, I id, V& x, V& y, V& r, V& inv_r) {
     }
 }
 
-/// Runs two groups of lanes (each filled by \p fill) in turn, one round of \p step each,
-/// until both are idle: their dependent chains (square roots, divisions) overlap in the
-/// out-of-order window, one group's where the other's wait (a third group gained
-/// nothing).
-template <typename Lanes, typename Fill, typename Step>
-void run_two_groups(const Fill& fill, const Step& step) {
-    Lanes a, b;
-    fill(a);
-    fill(b);
-    for (bool more = true; more;) {
-        const bool more_a = step(a);
-        const bool more_b = step(b);
-        more = more_a || more_b;
+/// A group of W lanes, each tracing one ray: its position, direction (dz along the
+/// fibers, 0 in 2D), the normal where it stands and the fiber it is in (or last left)
+/// with its radius and inverse, the path length inside, inside or not, the fiber to skip,
+/// counters, its stream and its ray (-1: idle).
+struct Lanes {
+    V ox, oy, dx, dy, dz, nx, ny, fx, fy, fr, finv, length;
+    I inside, exclude, events, chords, ray;
+    U key_lo, key_hi, counter;
+};
+
+/// The rays of one kernel call: handed to lanes as they free up, each starting at x =
+/// start travelling along (dx, 0, dz), and their paths (RayPath or RoughRayPath) written
+/// as they end.
+template <typename Path>
+struct RayPool {
+    const LaneRay* rays;
+    std::size_t n;
+    Path* out;
+    float start, dx, dz;
+    std::size_t next = 0;
+
+    /// Lane l of \p g takes the next ray, or goes idle when none is left.
+    void take(Lanes& g, int l) {
+        if (next == n) {
+            g.ray[l] = -1;
+            return;
+        }
+        const LaneRay& r = rays[next];
+        g.ox[l] = start, g.oy[l] = r.y, g.dx[l] = dx, g.dy[l] = 0, g.dz[l] = dz;
+        g.length[l] = 0, g.inside[l] = 0, g.exclude[l] = -1, g.events[l] = 0;
+        g.chords[l] = 0, g.key_lo[l] = r.key_lo, g.key_hi[l] = r.key_hi, g.counter[l] = 0;
+        g.ray[l] = std::int32_t(next++);
     }
-}
+
+    /// The rays of the lanes \p done end (Scattered becomes Unscattered for a ray that
+    /// met nothing); those lanes take the next rays.
+    void finish(Lanes& g, I done, RayFate fate_if_scattered) {
+        for (unsigned b = bits(done); b != 0; b &= b - 1) {
+            const int l = __builtin_ctz(b);
+            RayFate fate = fate_if_scattered;
+            if (fate == RayFate::Scattered && g.events[l] == 0)
+                fate = RayFate::Unscattered;
+            if constexpr (std::is_same_v<Path, RoughRayPath>)
+                out[g.ray[l]] = {fate,    g.dx[l],     g.dy[l],
+                                 g.dz[l], g.length[l], g.chords[l]};
+            else
+                out[g.ray[l]] = {fate, g.dx[l], g.dy[l], g.length[l], g.chords[l]};
+            take(g, l);
+        }
+    }
+
+    /// Runs two groups of lanes in turn, one round of \p step each, until all rays have
+    /// ended: their dependent chains (square roots, divisions) overlap in the
+    /// out-of-order window, one group's where the other's wait (a third group gained
+    /// nothing).
+    template <typename Step>
+    void run(const Step& step) {
+        Lanes a{}, b{};
+        for (int l = 0; l < W; ++l) take(a, l);
+        for (int l = 0; l < W; ++l) take(b, l);
+        for (bool more = true; more;) {
+            const bool more_a = step(a);
+            const bool more_b = step(b);
+            more = more_a || more_b;
+        }
+    }
+};
 
 }  // namespace
 }  // namespace loom::sim2d::lanes

@@ -72,38 +72,7 @@ V3 normalized(const V3& a) {
 void LOOM_ROUGH_KERNEL(const RoughScene& s, const LaneRay* rays, std::size_t n,
                        RoughRayPath* out) {
     const float alpha = s.alpha;
-    struct Lanes {
-        V ox, oy, dx, dy, dz, nx, ny, fx, fy, fr, finv, length;
-        I inside, exclude, events, chords, ray;
-        U key_lo, key_hi, counter;
-    };
-    std::size_t next = 0;
-    auto start = [&](Lanes& g, int l) {
-        if (next == n) {
-            g.ray[l] = -1;
-            return;
-        }
-        const LaneRay& r = rays[next];
-        g.ox[l] = s.start, g.oy[l] = r.y, g.dx[l] = s.cos_theta, g.dy[l] = 0;
-        g.dz[l] = -s.sin_theta, g.length[l] = 0;
-        g.inside[l] = 0, g.exclude[l] = -1, g.events[l] = 0, g.chords[l] = 0;
-        g.key_lo[l] = r.key_lo, g.key_hi[l] = r.key_hi, g.counter[l] = 0;
-        g.ray[l] = std::int32_t(next++);
-    };
-    auto finish = [&](Lanes& g, I done, RayFate fate_if_scattered) {
-        for (unsigned b = bits(done); b != 0; b &= b - 1) {
-            const int l = __builtin_ctz(b);
-            RayFate fate = fate_if_scattered;
-            if (fate == RayFate::Scattered && g.events[l] == 0)
-                fate = RayFate::Unscattered;
-            out[g.ray[l]] = {fate, g.dx[l], g.dy[l], g.dz[l], g.length[l], g.chords[l]};
-            start(g, l);
-        }
-    };
-    auto fill = [&](Lanes& g) {
-        g = Lanes{};
-        for (int l = 0; l < W; ++l) start(g, l);
-    };
+    RayPool<RoughRayPath> pool{rays, n, out, s.start, s.cos_theta, -s.sin_theta};
     const I max_events = splat_i(s.max_interactions);
 
     // One interface event in the lanes of \p go: direction d at a surface whose macro
@@ -174,7 +143,7 @@ void LOOM_ROUGH_KERNEL(const RoughScene& s, const LaneRay* rays, std::size_t n,
             const V plane = vsqrt(g.dx * g.dx + g.dy * g.dy);
             const I along =
                 outside & (plane < 1e-7f);  // travels along the fibers: leaves
-            finish(g, along, RayFate::Scattered);
+            pool.finish(g, along, RayFate::Scattered);
             const I query = outside & ~along;
             const V inv_plane = 1 / vmax(plane, splat(1e-7f));
             const V ux = g.dx * inv_plane, uy = g.dy * inv_plane;
@@ -183,10 +152,10 @@ void LOOM_ROUGH_KERNEL(const RoughScene& s, const LaneRay* rays, std::size_t n,
             nearest(s.fibers, g.ox, g.oy, ux, uy, g.exclude, best, id);
             fiber_of(s.fibers, id, bx, by, br, binv);
             const I hit = query & (id >= 0);
-            finish(g, query & ~hit, RayFate::Scattered);
+            pool.finish(g, query & ~hit, RayFate::Scattered);
             g.events = hit ? g.events + 1 : g.events;
             const I lost = hit & (g.events > max_events);
-            finish(g, lost, RayFate::Lost);
+            pool.finish(g, lost, RayFate::Lost);
             const I go = hit & ~lost;
             if (any(go)) {
                 V px = g.ox + best * ux, py = g.oy + best * uy, mx, my;
@@ -206,7 +175,7 @@ void LOOM_ROUGH_KERNEL(const RoughScene& s, const LaneRay* rays, std::size_t n,
         if (any(in)) {
             const V plane = vsqrt(g.dx * g.dx + g.dy * g.dy);
             const I along = in & (plane < 1e-7f);  // along the fiber: lost
-            finish(g, along, RayFate::Lost);
+            pool.finish(g, along, RayFate::Lost);
             const I chord = in & ~along;
             const V inv_plane = 1 / vmax(plane, splat(1e-7f));
             const V ux = g.dx * inv_plane, uy = g.dy * inv_plane;
@@ -217,7 +186,7 @@ void LOOM_ROUGH_KERNEL(const RoughScene& s, const LaneRay* rays, std::size_t n,
             g.chords = chord ? g.chords + 1 : g.chords;
             g.events = chord ? g.events + 1 : g.events;
             const I lost = chord & (g.events > max_events);
-            finish(g, lost, RayFate::Lost);
+            pool.finish(g, lost, RayFate::Lost);
             const I go = chord & ~lost;
             g.ox = go ? px : g.ox, g.oy = go ? py : g.oy;
             g.nx = go ? mx : g.nx, g.ny = go ? my : g.ny;
@@ -227,7 +196,7 @@ void LOOM_ROUGH_KERNEL(const RoughScene& s, const LaneRay* rays, std::size_t n,
         return true;
     };
 
-    run_two_groups<Lanes>(fill, step);
+    pool.run(step);
 }
 
 }  // namespace loom::sim2d::lanes
