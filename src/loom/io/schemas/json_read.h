@@ -39,6 +39,15 @@ V field(const nlohmann::json& j, const char* key, const std::string& where) {
     }
 }
 
+/// \brief The field \p key of \p j in place, not copied (for a document's large arrays);
+/// throws Error (at \p where) if missing.
+inline const nlohmann::json& member(const nlohmann::json& j, const char* key,
+                                    const std::string& where) {
+    auto it = j.find(key);
+    if (it == j.end()) throw Error(fmt::format("missing field '{}'", key), where);
+    return *it;
+}
+
 /// An optional field: \p fallback when absent, else it must have the right type.
 template <typename V>
 V optional_field(const nlohmann::json& j, const char* key, V fallback,

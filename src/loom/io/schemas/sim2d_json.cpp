@@ -230,7 +230,7 @@ Sim2dPart read_sim2d_part(const std::filesystem::path& path) {
 
     const std::size_t n_radii =
         p.fibers == sim2d::FiberSource::Random ? p.fiber_radii.size() : 1;
-    const nlohmann::json settings = field<nlohmann::json>(doc, "settings", where);
+    const nlohmann::json& settings = member(doc, "settings", where);
     require(settings.is_array() && settings.size() <= n_radii * p.theta_i_deg.size(),
             fmt::format("'settings' must be an array of at most {} settings",
                         n_radii * p.theta_i_deg.size()),
@@ -252,7 +252,7 @@ Sim2dPart read_sim2d_part(const std::filesystem::path& path) {
                    std::uint64_t(p.effective_configs()) * std::uint64_t(p.rays), s_at);
         part.tallies.settings.push_back(std::move(t));
     }
-    const nlohmann::json sections = field<nlohmann::json>(doc, "sections", where);
+    const nlohmann::json& sections = member(doc, "sections", where);
     require(sections.is_array() && sections.size() <= n_radii,
             fmt::format("'sections' must be an array of at most {} fiber radii", n_radii),
             where);
@@ -301,7 +301,7 @@ Sim2dFile read_sim2d_file(const std::filesystem::path& path) {
     if (file.bins < 4 || file.bins > 100000)
         throw Error(fmt::format("bins = {} is outside [4, 100000]", file.bins), where);
 
-    const nlohmann::json results = field<nlohmann::json>(doc, "results", where);
+    const nlohmann::json& results = member(doc, "results", where);
     if (!results.is_array()) throw Error("'results' is not an array", where);
     for (size_t i = 0; i < results.size(); ++i) {
         const std::string at = fmt::format("{}: results[{}]", where, i);
