@@ -82,7 +82,7 @@ loom_test_suite(io_tests LABEL fast
             io/formats/image_file_test.cpp io/formats/mesh_file_test.cpp
             io/formats/wif_file_test.cpp
             io/schemas/capture_json_test.cpp io/schemas/fiber_json_test.cpp
-            io/schemas/fit_json_test.cpp
+            io/schemas/fit_json_test.cpp io/schemas/json_read_test.cpp
             io/schemas/sim2d_json_test.cpp io/schemas/sim2d_part_test.cpp
             io/schemas/sim2d_read_test.cpp
     LIBS loom_io OpenEXR::OpenEXR)

@@ -18,6 +18,7 @@
 #include <loom/io/formats/image_file.h>
 #include <loom/io/formats/mesh_file.h>
 #include <loom/io/formats/wif_file.h>
+#include <loom/io/schemas/sim2d_json.h>
 #include <loom/render/shape_data.h>
 
 #include "support/temp_dir.h"
@@ -43,6 +44,7 @@ const std::map<std::string, TargetReader>& readers() {
         {"exr", {".exr", [](const fs::path& p) { (void)read_image(p); }}},
         {"ply", {".ply", [](const fs::path& p) { (void)read_mesh_file(p); }}},
         {"png_jpeg", {".jpg", [](const fs::path& p) { (void)read_image(p); }}},
+        {"sim3d", {".sim3d.json", [](const fs::path& p) { (void)read_sim2d_file(p); }}},
         {"wif", {".wif", [](const fs::path& p) { (void)read_wif_file(p); }}},
     };
     return r;
@@ -162,6 +164,24 @@ TEST(FuzzRegressions, PlyElementOfCountZeroWithoutProperties) {
     const render::TriangleMesh mesh = read_mesh_file(copy);
     EXPECT_EQ(mesh.positions.size(), 3u);
     EXPECT_EQ(mesh.triangles.size(), 1u);
+}
+
+// fuzz_sim3d's find: "bins" = 418446744073709551615, past the largest integer JSON
+// holds exactly, reads as a double that no int holds (UBSan: the conversion is
+// undefined); every integer field of Loom's JSON now checks its range (json_read.h).
+TEST(FuzzRegressions, AnIntegerFieldBeyondItsTypesRange) {
+    test::TempDir dir("fuzz_regression_sim3d");
+    const fs::path copy =
+        dir.write("input.sim3d.json",
+                  file_bytes(fs::path(LOOM_SOURCE_DIR)
+                             / "tests/io/fuzz_regressions/sim3d/bins_beyond_int.json"));
+    try {
+        (void)read_sim2d_file(copy);
+        ADD_FAILURE() << "read";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.message(),
+                  "field 'bins' must be an integer in [-2147483648, 2147483647]");
+    }
 }
 
 }  // namespace

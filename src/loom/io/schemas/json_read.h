@@ -2,9 +2,13 @@
 
 #include <array>
 #include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
+#include <limits>
 #include <string>
+#include <type_traits>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -27,11 +31,34 @@ inline constexpr int k_max_json_depth = 100;
 nlohmann::json read_json_document(const std::filesystem::path& path,
                                   std::initializer_list<std::string> schemas);
 
-/// The field \p key of \p j as a V; throws Error (at \p where) if missing or mistyped.
+/// \brief Whether the number \p v is an integer that an I holds (a float with an integral
+/// value counts; converting any other number to I is undefined).
+template <typename I>
+bool holds_integer(const nlohmann::json& v) {
+    using limits = std::numeric_limits<I>;
+    if (v.is_number_unsigned())
+        return v.get<std::uint64_t>() <= std::uint64_t(limits::max());
+    if (v.is_number_integer()) {  // negative: unsigned ones were caught above
+        const std::int64_t x = v.get<std::int64_t>();
+        return limits::is_signed && x >= std::int64_t(limits::min());
+    }
+    const double x = v.get<double>();
+    const double top = std::ldexp(1.0, limits::digits);  // limits::max() + 1
+    return x == std::floor(x) && x < top && x >= (limits::is_signed ? -top : 0.0);
+}
+
+/// The field \p key of \p j as a V; throws Error (at \p where) if missing or mistyped
+/// (for an integral V also a number that is not an integer V holds).
 template <typename V>
 V field(const nlohmann::json& j, const char* key, const std::string& where) {
     auto it = j.find(key);
     if (it == j.end()) throw Error(fmt::format("missing field '{}'", key), where);
+    if constexpr (std::is_integral_v<V> && !std::is_same_v<V, bool>)
+        if (it->is_number() && !holds_integer<V>(*it))
+            throw Error(
+                fmt::format("field '{}' must be an integer in [{}, {}]", key,
+                            std::numeric_limits<V>::min(), std::numeric_limits<V>::max()),
+                where);
     try {
         return it->get<V>();
     } catch (const nlohmann::json::exception&) {
