@@ -53,24 +53,6 @@ double z_score(double sum_a, double sum2_a, double sum_b, double sum2_b, double 
     return std::abs(ma - mb) / std::sqrt((va + vb) / n);
 }
 
-/// The fibers of \p grid as the kernels read them.
-struct KernelScene {
-    std::vector<float> x, y, r, r2, inv_r;
-    lanes::Scene scene;
-    KernelScene(const CircleGrid& grid, const Optics& optics) {
-        for (const CircleGrid::Fiber& f : grid.fibers()) {
-            x.push_back(f.x), y.push_back(f.y), r.push_back(f.r);
-            r2.push_back(f.r * f.r), inv_r.push_back(1 / f.r);
-        }
-        scene = {{x.data(), y.data(), r.data(), r2.data(), inv_r.data(), int(x.size())},
-                 -2 * grid.extent(),
-                 optics.eta,
-                 optics.eta_p,
-                 optics.cos_theta,
-                 1000};
-    }
-};
-
 /// Traces \p n rays stratified across the thread with the scalar tracer and the lane
 /// tracer (or its generic kernel, whatever the CPU) and checks that their distributions
 /// agree: a two-sample chi-square test of the exit directions (bins with fewer than 40
@@ -92,7 +74,7 @@ void expect_same_distribution(const CrossSection& cs, double theta_deg, int n,
     }
     std::vector<RayPath> out(rays.size());
     if (generic)
-        lanes::trace_generic(KernelScene(grid, optics).scene, rays.data(), rays.size(),
+        lanes::trace_generic(lanes.scene(optics, 1000), rays.data(), rays.size(),
                              out.data());
     else
         lanes.trace(optics, rays.data(), rays.size(), out.data(), 1000);
@@ -182,11 +164,8 @@ void expect_same_rough_distribution(const CrossSection& cs, double theta_deg,
     }
     std::vector<RoughRayPath> out(rays.size());
     if (generic) {
-        const KernelScene kernel(grid, Optics(1.55, 0));
-        const lanes::RoughScene scene{
-            kernel.scene.fibers, -2 * R,           optics.eta, optics.alpha,
-            optics.sin_theta,    optics.cos_theta, 1000};
-        lanes::trace_rough_generic(scene, rays.data(), rays.size(), out.data());
+        lanes::trace_rough_generic(lanes.scene(optics, 1000), rays.data(), rays.size(),
+                                   out.data());
     } else {
         lanes.trace_rough(optics, rays.data(), rays.size(), out.data(), 1000);
     }
@@ -252,8 +231,8 @@ TEST(LaneTracer, ARaysResultDependsOnItsKeyAlone) {
 TEST(LaneTracer, TheAvx2AndGenericKernelsTraceTheSamePaths) {
     if (!LaneTracer::uses_avx2()) GTEST_SKIP() << "this CPU has no AVX2 and FMA";
     const CircleGrid grid(packing(1, 10));
-    const KernelScene kernel(grid, Optics(1.55, 0.5));
-    const lanes::Scene& scene = kernel.scene;
+    const LaneTracer tracer(grid);  // owns the arrays the scene points into
+    const lanes::Scene scene = tracer.scene(Optics(1.55, 0.5), 1000);
     std::vector<LaneRay> rays;
     Rng keys(2, 0);
     for (int i = 0; i < 5000; ++i)

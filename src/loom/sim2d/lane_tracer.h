@@ -84,6 +84,10 @@ public:
     /// Whether the AVX2 (and FMA) kernel runs on this CPU (else the SSE2 one).
     static bool uses_avx2();
 
+    /// What trace() and trace_rough() hand a kernel (to call one kernel directly).
+    lanes::Scene scene(const Optics& optics, int max_interactions) const;
+    lanes::RoughScene scene(const RoughOptics& optics, int max_interactions) const;
+
 private:
     lanes::Fibers fibers() const;
 
