@@ -107,17 +107,18 @@ void time_lanes(benchmark::State& state, const Trace& trace) {
 
 /// The lane tracer (8 rays per SIMD register) on the same packings; the argument is r
 /// in tenths.
+template <sim2d::LaneTracer::Query query>
 void BM_Sim2dLanes(benchmark::State& state) {
     sim2d::CrossSection cs = section(double(state.range(0)) / 10);
     sim2d::CircleGrid grid(cs);
-    sim2d::LaneTracer lanes(grid);
+    sim2d::LaneTracer lanes(grid, query);
     sim2d::Optics optics(1.55, 0);
     time_lanes<sim2d::RayPath>(
         state, [&](const sim2d::LaneRay* rays, std::size_t n, sim2d::RayPath* out) {
             lanes.trace(optics, rays, n, out, 1000);
         });
 }
-BENCHMARK(BM_Sim2dLanes)
+BENCHMARK(BM_Sim2dLanes<sim2d::LaneTracer::Query::Lists>)
     ->Name("sim2d/lanes/r")
     ->Arg(4)
     ->Arg(5)
@@ -125,6 +126,13 @@ BENCHMARK(BM_Sim2dLanes)
     ->Arg(20)
     ->Arg(40)
     ->Arg(100);
+// The same with every fiber tested in all lanes (the query before per-ray lists), where
+// the sections have lists (over 32 fibers).
+BENCHMARK(BM_Sim2dLanes<sim2d::LaneTracer::Query::AllLanes>)
+    ->Name("sim2d/lanes_all_fibers/r")
+    ->Arg(4)
+    ->Arg(5)
+    ->Arg(10);
 
 /// The 3D trace through rough fibers (loom sim3d) at the same packings, theta_i = 0;
 /// the second argument is the GGX roughness in thousandths.
@@ -137,17 +145,18 @@ void BM_Sim3dTrace(benchmark::State& state) {
     });
 }
 /// The lane tracer through rough fibers, as BM_Sim2dLanes.
+template <sim2d::LaneTracer::Query query>
 void BM_Sim3dLanes(benchmark::State& state) {
     sim2d::CrossSection cs = section(double(state.range(0)) / 10);
     sim2d::CircleGrid grid(cs);
-    sim2d::LaneTracer lanes(grid);
+    sim2d::LaneTracer lanes(grid, query);
     sim2d::RoughOptics optics(1.55, 0, double(state.range(1)) / 1000);
     time_lanes<sim2d::RoughRayPath>(
         state, [&](const sim2d::LaneRay* rays, std::size_t n, sim2d::RoughRayPath* out) {
             lanes.trace_rough(optics, rays, n, out, 1000);
         });
 }
-BENCHMARK(BM_Sim3dLanes)
+BENCHMARK(BM_Sim3dLanes<sim2d::LaneTracer::Query::Lists>)
     ->Name("sim3d/lanes/r/alpha")
     ->Args({5, 100})
     ->Args({10, 0})
@@ -155,6 +164,10 @@ BENCHMARK(BM_Sim3dLanes)
     ->Args({20, 100})
     ->Args({40, 100})
     ->Args({100, 100});
+BENCHMARK(BM_Sim3dLanes<sim2d::LaneTracer::Query::AllLanes>)
+    ->Name("sim3d/lanes_all_fibers/r/alpha")
+    ->Args({5, 100})
+    ->Args({10, 100});
 
 BENCHMARK(BM_Sim3dTrace)
     ->Name("sim3d/trace/r/alpha")

@@ -36,7 +36,7 @@ loom_test_suite(fiber_slow_tests LABEL slow
     LIBS loom_fiber)
 
 loom_test_suite(sim2d_tests LABEL fast
-    SOURCES sim2d/circle_grid_test.cpp sim2d/cross_section_test.cpp
+    SOURCES sim2d/angle_bins_test.cpp sim2d/circle_grid_test.cpp sim2d/cross_section_test.cpp
             sim2d/lane_tracer_test.cpp sim2d/rough_trace_test.cpp sim2d/shard_test.cpp sim2d/simulation_test.cpp
     LIBS loom_sim2d)
 

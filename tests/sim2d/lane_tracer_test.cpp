@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -122,6 +123,7 @@ TEST(LaneTracer, MatchesTheScalarTracerOnPackings) {
     expect_same_distribution(packing(1, 5), 0, 200'000);
     expect_same_distribution(packing(0.5, 6), 0, 100'000);
     expect_same_distribution(packing(2, 7), 0, 200'000);
+    expect_same_distribution(packing(0.3, 14), 0, 100'000);  // about 1100 fibers
 }
 
 TEST(LaneTracer, MatchesTheScalarTracerAtObliqueIncidence) {
@@ -251,6 +253,109 @@ TEST(LaneTracer, TheAvx2AndGenericKernelsTraceTheSamePaths) {
                      && std::abs(a[i].length - b[i].length) < 1e-3f * (1 + b[i].length);
     }
     EXPECT_GT(same_path, 0.95 * double(rays.size()));  // 97.9 % when written
+}
+
+// What makes the lists exact: a fiber's list holds its nearest neighbours, and no fiber
+// off it can be met within its reach of a point on it (centre distance minus both
+// radii); each strip lists every fiber whose height range overlaps it, in order of
+// leftmost point.
+TEST(LaneTracer, TheFiberListsHoldEveryFiberWithinTheirReach) {
+    const CircleGrid grid(packing(0.5, 30));
+    const LaneTracer tracer(grid);
+    const lanes::Fibers f = tracer.scene(Optics(1.55, 0), 1000).fibers;
+    const std::vector<CircleGrid::Fiber>& fibers = grid.fibers();
+    const int n = int(fibers.size());
+    ASSERT_TRUE(f.lists);
+    ASSERT_EQ(f.count, n);
+    auto gap = [&](int i, int j) {
+        return std::hypot(double(fibers[std::size_t(j)].x) - fibers[std::size_t(i)].x,
+                          double(fibers[std::size_t(j)].y) - fibers[std::size_t(i)].y)
+               - fibers[std::size_t(i)].r - fibers[std::size_t(j)].r;
+    };
+    int finite = 0;
+    for (int i = 0; i < n; ++i) {
+        std::vector<bool> listed(std::size_t(n), false);
+        double farthest_listed = 0;
+        for (int s = 0; s < lanes::neighbours; ++s) {
+            const int j = f.neighbour_id[i * lanes::neighbours + s];
+            ASSERT_TRUE(j >= 0 && j < n && j != i);
+            listed[std::size_t(j)] = true;
+            farthest_listed =
+                std::max(farthest_listed, gap(i, j) + fibers[std::size_t(j)].r);
+        }
+        finite += std::isfinite(f.reach[i]);
+        for (int j = 0; j < n; ++j) {
+            if (j == i || listed[std::size_t(j)]) continue;
+            EXPECT_GE(gap(i, j), double(f.reach[i])) << i << " " << j;
+            EXPECT_GE(gap(i, j) + fibers[std::size_t(j)].r, farthest_listed - 1e-6);
+        }
+    }
+    EXPECT_EQ(finite, n);  // 180 fibers: no list holds them all
+    const double h = 1 / double(f.strip_inv_h);
+    for (int k = 0; k < f.strips; ++k) {
+        const double lo = f.strip_y0 + k * h, hi = lo + h;
+        std::vector<int> members;
+        float previous = -std::numeric_limits<float>::infinity();
+        for (int b = f.strip_begin[k]; b < f.strip_begin[k + 1]; ++b) {
+            EXPECT_GE(f.strip_front[b], previous);
+            previous = f.strip_front[b];
+            for (int l = 0; l < 8; ++l)
+                if (f.strip_id[b * 8 + l] >= 0) members.push_back(f.strip_id[b * 8 + l]);
+        }
+        for (int j = 0; j < n; ++j) {
+            const CircleGrid::Fiber& c = fibers[std::size_t(j)];
+            if (c.y + c.r > lo + 1e-4 && c.y - c.r < hi - 1e-4) {
+                EXPECT_NE(std::find(members.begin(), members.end(), j), members.end())
+                    << "strip " << k << " misses fiber " << j;
+            }
+        }
+    }
+}
+
+// The per-ray lists (a fiber's neighbours, a strip's fibers; LaneTracer::Query::Lists)
+// must find the fiber that testing every fiber finds, or the paths would part: the same
+// paths to the bit, in both kernels, in 2D and through rough fibers, on packings dense
+// enough for wide gaps and exits to fall back (r = 0.3: about 1100 fibers, r = 0.5: 180)
+// and on the sparser ones that still have lists (r = 1: 46 fibers).
+TEST(LaneTracer, TheFiberListsFindWhatTestingEveryFiberFinds) {
+    auto bits = [](float x) { return std::bit_cast<std::uint32_t>(x); };
+    for (const double r : {0.3, 0.5, 1.0}) {
+        const CircleGrid grid(packing(r, 20 + std::uint64_t(r * 10)));
+        ASSERT_GT(grid.fibers().size(), lanes::all_lanes_fibers);
+        const LaneTracer lists(grid, LaneTracer::Query::Lists);
+        const LaneTracer all(grid, LaneTracer::Query::AllLanes);
+        std::vector<LaneRay> rays;
+        Rng keys(3, 0);
+        for (int i = 0; i < 20000; ++i)
+            rays.push_back(
+                {-10 + 20 * keys.uniform_float(), keys.next_u32(), keys.next_u32()});
+        const std::size_t n = rays.size();
+        for (const double theta : {0.0, 0.6}) {
+            const Optics optics(1.55, theta);
+            std::vector<RayPath> a(n), b(n);
+            lanes::trace_generic(lists.scene(optics, 1000), rays.data(), n, a.data());
+            lanes::trace_generic(all.scene(optics, 1000), rays.data(), n, b.data());
+            for (std::size_t i = 0; i < n; ++i)
+                ASSERT_TRUE(same(a[i], b[i])) << r << " " << i;
+            if (LaneTracer::uses_avx2()) {
+                lanes::trace_avx2(lists.scene(optics, 1000), rays.data(), n, a.data());
+                lanes::trace_avx2(all.scene(optics, 1000), rays.data(), n, b.data());
+                for (std::size_t i = 0; i < n; ++i)
+                    ASSERT_TRUE(same(a[i], b[i])) << r << " " << i;
+            }
+            const RoughOptics rough(1.55, theta, 0.2);
+            std::vector<RoughRayPath> c(n), d(n);
+            lists.trace_rough(rough, rays.data(), n, c.data(), 1000);
+            all.trace_rough(rough, rays.data(), n, d.data(), 1000);
+            for (std::size_t i = 0; i < n; ++i)
+                ASSERT_TRUE(c[i].fate == d[i].fate && c[i].chords == d[i].chords
+                            && bits(c[i].dx) == bits(d[i].dx)
+                            && bits(c[i].dy) == bits(d[i].dy)
+                            && bits(c[i].dz) == bits(d[i].dz)
+                            && bits(c[i].length) == bits(d[i].length))
+                    << r << " " << i;
+        }
+    }
 }
 
 }  // namespace loom::sim2d

@@ -1,4 +1,5 @@
 add_library(loom_sim2d STATIC
+    angle_bins.cpp     angle_bins.h
     circle_grid.cpp    circle_grid.h
     cross_section.cpp  cross_section.h
     lane_kernel_avx2.cpp lane_kernel_generic.cpp lane_kernel.h lane_simd.h

@@ -19,12 +19,12 @@ void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPat
         const I active = ray >= 0;
         if (!any(active)) return false;
 
-        // Outside: the nearest fiber ahead, every fiber tested in all lanes.
+        // Outside: the nearest fiber ahead.
         const I outside = active & ~inside;
         if (any(outside)) {
             V best, bx, by, br, binv;
             I id;
-            nearest(s.fibers, ox, oy, dx, dy, exclude, best, id);
+            nearest(s.fibers, outside, ox, oy, dx, dy, exclude, best, id);
             fiber_of(s.fibers, id, bx, by, br, binv);
             const I hit = outside & (id >= 0);
             pool.finish(g, outside & ~hit,

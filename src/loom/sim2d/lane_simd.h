@@ -6,6 +6,7 @@
 // query. Only correctly rounded operations (no reciprocal estimates, whose bits differ
 // between CPU makers), so a kernel computes the same bits on every CPU it runs on.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -113,23 +114,53 @@ void snap(V cx, V cy, V r, V inv_r, V& px, V& py, V& nx, V& ny) {
     py = cy + r * ny;
 }
 
-/// The nearest fiber ahead of each lane's ray (origin o, unit in-plane direction d),
-/// skipping fiber \p exclude: its distance in \p best (infinite if none) and index in
-/// \p id (-1 if none). Every fiber is tested in all lanes, in two accumulators (even
-/// and odd fibers) so that two compare-and-select chains overlap; root = qd - sqrt(r^2 -
-/// (q x d)^2) is the entry distance (q from the origin to the centre): NaN where the ray
-/// misses, positive only for a fiber ahead with the origin outside it (qd^2 + (q x d)^2 =
-/// |q|^2 > r^2), so one comparison stands for those three tests.
-void nearest(const Fibers& f, V ox, V oy, V dx, V dy, I exclude, V& best, I& id) {
-    const float inf = std::numeric_limits<float>::infinity();
+V load(const float* p) {
+    V v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+}
+
+/// The smallest of the 8 values (none NaN).
+float hmin(V v) {
+#if defined(__AVX__)
+    const __m256 w = __m256(v);
+    __m128 m = _mm_min_ps(_mm256_castps256_ps128(w), _mm256_extractf128_ps(w, 1));
+    m = _mm_min_ps(m, _mm_movehl_ps(m, m));
+    m = _mm_min_ss(m, _mm_shuffle_ps(m, m, 1));
+    return _mm_cvtss_f32(m);
+#else
+    float m = v[0];
+    for (int l = 1; l < W; ++l) m = v[l] < m ? v[l] : m;
+    return m;
+#endif
+}
+
+constexpr float inf = std::numeric_limits<float>::infinity();
+
+/// The distance along the ray (origin o, unit in-plane direction d) to where it enters
+/// each of 8 circles (centres x, y, squared radii r2), infinite where it does not:
+/// root = qd - sqrt(r^2 - (q x d)^2) (q from the origin to the centre) is NaN where the
+/// ray misses and positive only for a circle ahead with the origin outside it (qd^2 +
+/// (q x d)^2 = |q|^2 > r^2), so one comparison stands for those three tests.
+V entry(V x, V y, V r2, V ox, V oy, V dx, V dy) {
+    const V qx = x - ox, qy = y - oy;
+    const V qd = qx * dx + qy * dy, cross = qx * dy - qy * dx;
+    const V root = qd - vsqrt(r2 - cross * cross);
+    return root > 0 ? root : splat(inf);
+}
+
+/// The nearest fiber ahead of each lane's ray, skipping fiber \p exclude: its distance
+/// in \p best (infinite if none) and index in \p id (-1 if none). Every fiber is tested
+/// in all lanes, in two accumulators (even and odd fibers) so that two
+/// compare-and-select chains overlap; on a tie, the lower fiber index.
+void nearest_all_lanes(const Fibers& f, V ox, V oy, V dx, V dy, I exclude, V& best,
+                       I& id) {
     V best0 = splat(inf), best1 = splat(inf);
     I id0 = splat_i(-1), id1 = splat_i(-1);
     const auto test = [&](int j, I jv, V& b, I& k) {
-        const V qx = f.x[j] - ox, qy = f.y[j] - oy;
-        const V qd = qx * dx + qy * dy, cross = qx * dy - qy * dx;
-        const V root = qd - vsqrt(f.r2[j] - cross * cross);
-        const I ok = ~(exclude == jv) & (root > 0) & (root < b);
-        b = ok ? root : b;
+        const V e = entry(splat(f.x[j]), splat(f.y[j]), splat(f.r2[j]), ox, oy, dx, dy);
+        const I ok = ~(exclude == jv) & (e < b);
+        b = ok ? e : b;
         k = ok ? jv : k;
     };
     int j = 0;
@@ -139,10 +170,187 @@ void nearest(const Fibers& f, V ox, V oy, V dx, V dy, I exclude, V& best, I& id)
         test(j + 1, jv + 1, best1, id1);
     }
     if (j < f.count) test(j, jv, best0, id0);
-    // The nearer of the two; on a tie the lower fiber index, as one chain would.
     const I second = (best1 < best0) | ((best1 == best0) & (id1 < id0) & (id1 >= 0));
     best = second ? best1 : best0;
     id = second ? id1 : id0;
+}
+
+struct Hit {
+    float t;
+    int id;  ///< -1: none
+};
+
+constexpr Hit no_hit{inf, -1};
+
+I load_i(const std::int32_t* p) {
+    I v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+}
+
+/// Of the fibers of the 8-fiber blocks \p first to \p last (x[8], y[8], r2[8] each,
+/// indices in \p ids), the one a ray along +x from x = \p x0 enters first (in-plane
+/// direction (dx, 0), dx > 0 and 1 up to rounding). The blocks come in increasing order
+/// of their fibers' leftmost points, the block's first in \p front: along +x a fiber is
+/// entered no nearer than that, so the search stops at the first block that starts
+/// beyond the best hit.
+Hit nearest_in_strip(const float* first, const float* last, const std::int32_t* ids,
+                     const float* front, float x0, V ox, V oy, V dx, V dy) {
+    const float inv_dx = 1 / dx[0];
+    V best = splat(inf);
+    I which = splat_i(-1);
+    float t = inf;
+    for (const float* p = first; p != last && t > (*front++ - x0) * inv_dx;
+         p += 24, ids += 8) {
+        const V e = entry(load(p), load(p + 8), load(p + 16), ox, oy, dx, dy);
+        const I nearer = e < best;
+        best = nearer ? e : best;
+        which = nearer ? load_i(ids) : which;
+        t = hmin(best);
+    }
+    if (t == inf) return no_hit;
+    return {t, which[__builtin_ctz(bits(best == t))]};
+}
+
+/// The nearest fiber ahead of one ray, skipping fiber \p exclude (-1: none), where its
+/// neighbours (nearest()) did not settle it: for a ray entering along +x from outside
+/// (in-plane direction (dx, 0), dx > 0) among the fibers of its strip, else among all
+/// fibers, 8 at a time. On a tie, the first in the order tested.
+Hit nearest_one(const Fibers& f, float ox, float oy, float dx, float dy, int exclude) {
+    const V vox = splat(ox), voy = splat(oy), vdx = splat(dx), vdy = splat(dy);
+    if (exclude < 0 && dy == 0 && dx > 0) {
+        const float v = (oy - f.strip_y0) * f.strip_inv_h;
+        if (!(v >= 0 && v < float(f.strips))) return no_hit;
+        const int k = int(v);
+        const std::ptrdiff_t b0 = f.strip_begin[k], b1 = f.strip_begin[k + 1];
+        return nearest_in_strip(f.strip_xyr2 + b0 * 24, f.strip_xyr2 + b1 * 24,
+                                f.strip_id + b0 * 8, f.strip_front + b0, ox, vox, voy,
+                                vdx, vdy);
+    }
+    V best = splat(inf);
+    I which = splat_i(-1), index{0, 1, 2, 3, 4, 5, 6, 7};
+    const I skip = splat_i(exclude);
+    for (int j = 0; j < f.padded; j += 8, index += 8) {
+        const V e =
+            entry(load(f.x + j), load(f.y + j), load(f.r2 + j), vox, voy, vdx, vdy);
+        const I nearer = (e < best) & (index != skip);
+        best = nearer ? e : best;
+        which = nearer ? index : which;
+    }
+    const float t = hmin(best);
+    if (t == inf) return no_hit;
+    return {t, which[__builtin_ctz(bits(best == t))]};
+}
+
+/// Lane l of \p v in every lane.
+V broadcast(V v, int l) {
+#if defined(__AVX2__)
+    return V(_mm256_permutevar8x32_ps(__m256(v), _mm256_set1_epi32(l)));
+#else
+    return splat(v[l]);
+#endif
+}
+
+/// The 8 x 8 matrix of rows \p m transposed in place.
+void transpose(V* m) {
+#if defined(__AVX__)
+    __m256 t[8], u[8];
+    for (int k = 0; k < 8; k += 2) {
+        t[k] = _mm256_unpacklo_ps(__m256(m[k]), __m256(m[k + 1]));
+        t[k + 1] = _mm256_unpackhi_ps(__m256(m[k]), __m256(m[k + 1]));
+    }
+    for (int k = 0; k < 8; k += 4) {
+        u[k] = _mm256_shuffle_ps(t[k], t[k + 2], 0x44);
+        u[k + 1] = _mm256_shuffle_ps(t[k], t[k + 2], 0xee);
+        u[k + 2] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0x44);
+        u[k + 3] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0xee);
+    }
+    for (int k = 0; k < 4; ++k) {
+        m[k] = V(_mm256_permute2f128_ps(u[k], u[k + 4], 0x20));
+        m[k + 4] = V(_mm256_permute2f128_ps(u[k], u[k + 4], 0x31));
+    }
+#else
+    for (int r = 0; r < W; ++r)
+        for (int c = r + 1; c < W; ++c) {
+            const float x = m[r][c];
+            m[r][c] = m[c][r];
+            m[c][r] = x;
+        }
+#endif
+}
+
+/// The nearest fiber ahead of the ray of each lane in \p want, skipping fiber \p exclude
+/// (-1: none), on which the ray starts: its distance in \p best (infinite if none) and
+/// index in \p id (-1 if none). Without lists (Fibers), every fiber in all lanes.
+/// With them, each lane's ray first tests a list of 16 fibers that holds every fiber it
+/// can meet within some reach: for a ray leaving fiber i, i's neighbours; for a ray
+/// entering along +x, the first two blocks of its strip (reach: where the third block
+/// starts). The lanes' lists are tested in turn, each pair of slots' nearer a row; the
+/// rows transposed, the nearest is a compare down the columns. A hit within the reach
+/// is the answer, and so is none if the ray leaves the disc of all fibers within it;
+/// the other lanes' rays are traced one at a time (nearest_one).
+void nearest(const Fibers& f, I want, V ox, V oy, V dx, V dy, I exclude, V& best, I& id) {
+    if (!f.lists) {
+        nearest_all_lanes(f, ox, oy, dx, dy, exclude, best, id);
+        return;
+    }
+    constexpr int K = neighbours;
+    const float* nothing = f.neighbour_xyr2 + std::ptrdiff_t(f.count) * 3 * K;
+    const std::int32_t* nothing_id = f.neighbour_id + std::ptrdiff_t(f.count) * K;
+    const unsigned wanted = bits(want);
+    V t[W], which[W], reach;
+    for (int l = 0; l < W; ++l) {
+        const float* n = nothing;
+        const std::int32_t* ids = nothing_id;
+        reach[l] = -inf;  // not settled here
+        if ((wanted >> l & 1) == 0) {
+        } else if (exclude[l] >= 0) {
+            n = f.neighbour_xyr2 + std::ptrdiff_t(exclude[l]) * 3 * K;
+            ids = f.neighbour_id + std::ptrdiff_t(exclude[l]) * K;
+            reach[l] = f.reach[exclude[l]];
+        } else if (dy[l] == 0 && dx[l] > 0) {
+            const float v = (oy[l] - f.strip_y0) * f.strip_inv_h;
+            reach[l] = inf;  // passes above or below every fiber
+            if (v >= 0 && v < float(f.strips)) {
+                const int k = int(v);
+                const std::ptrdiff_t b0 = f.strip_begin[k];
+                n = f.strip_xyr2 + b0 * 24;
+                ids = f.strip_id + b0 * 8;
+                reach[l] = f.strip_begin[k + 1] - b0 > 2
+                               ? (f.strip_front[b0 + 2] - ox[l]) / dx[l]
+                               : inf;
+            }
+        }
+        const V lox = broadcast(ox, l), loy = broadcast(oy, l);
+        const V ldx = broadcast(dx, l), ldy = broadcast(dy, l);
+        const V a = entry(load(n), load(n + 8), load(n + 16), lox, loy, ldx, ldy);
+        const V b = entry(load(n + 24), load(n + 32), load(n + 40), lox, loy, ldx, ldy);
+        const I second = b < a;
+        t[l] = second ? b : a;
+        which[l] = V(second ? load_i(ids + 8) : load_i(ids));
+    }
+    transpose(t);
+    transpose(which);
+    best = t[0];
+    I k = I(which[0]);
+    for (int s = 1; s < W; ++s) {
+        const I nearer = t[s] < best;
+        best = nearer ? t[s] : best;
+        k = nearer ? I(which[s]) : k;
+    }
+    const I within = best <= reach;
+    const I found = want & within & (best < inf);
+    const V od = ox * dx + oy * dy;
+    const V out = vsqrt(vmax(od * od - (ox * ox + oy * oy) + f.bound2, splat(0))) - od;
+    const I settled = found | (want & (within | (out <= reach)));
+    best = found ? best : splat(inf);
+    id = found ? k : splat_i(-1);
+    for (unsigned b = bits(want & ~settled); b != 0; b &= b - 1) {
+        const int l = __builtin_ctz(b);
+        const Hit h = nearest_one(f, ox[l], oy[l], dx[l], dy[l], exclude[l]);
+        best[l] = h.t;
+        id[l] = h.id;
+    }
 }
 
 /// Centre, radius and inverse radius of fiber id[l] in each lane (fiber 0 where none).

@@ -149,7 +149,7 @@ void LOOM_ROUGH_KERNEL(const RoughScene& s, const LaneRay* rays, std::size_t n,
             const V ux = g.dx * inv_plane, uy = g.dy * inv_plane;
             V best, bx, by, br, binv;
             I id;
-            nearest(s.fibers, g.ox, g.oy, ux, uy, g.exclude, best, id);
+            nearest(s.fibers, query, g.ox, g.oy, ux, uy, g.exclude, best, id);
             fiber_of(s.fibers, id, bx, by, br, binv);
             const I hit = query & (id >= 0);
             pool.finish(g, query & ~hit, RayFate::Scattered);

@@ -10,6 +10,7 @@
 #include <loom/core/error.h>
 #include <loom/core/parallel.h>
 #include <loom/core/progress.h>
+#include <loom/sim2d/angle_bins.h>
 #include <loom/sim2d/circle_grid.h>
 #include <loom/sim2d/lane_tracer.h>
 #include <loom/sim2d/rough_tracer.h>
@@ -60,8 +61,10 @@ void add(SettingTally& to, const SettingTally& o) {
     to.rays += o.rays;
 }
 
+/// A weight in [0, 1] in fixed point (through int64: one instruction where the
+/// conversion to uint64 takes several).
 std::uint64_t to_fixed(float w) {
-    return std::uint64_t(double(w) * k_fixed_scale + 0.5);
+    return std::uint64_t(std::int64_t(double(w) * k_fixed_scale + 0.5));
 }
 
 /// A setting's work units: configuration major, then ray batch.
@@ -82,19 +85,6 @@ struct Units {
                && (c + 1) * std::uint64_t(batches) > begin;
     }
 };
-
-int bin_of(float dx, float dy, int bins) {
-    double u =
-        (std::atan2(double(dy), double(dx)) + std::numbers::pi) / (2 * std::numbers::pi);
-    return std::min(bins - 1, std::max(0, int(u * bins)));
-}
-
-/// The longitudinal bin of a unit direction whose component along the fibers is dz.
-int theta_bin_of(float dz, int bins) {
-    double u = (std::asin(std::clamp(double(dz), -1.0, 1.0)) + std::numbers::pi / 2)
-               / std::numbers::pi;
-    return std::min(bins - 1, std::max(0, int(u * bins)));
-}
 
 /// What the tally needs of a traced ray, from either tracer.
 struct Traced {
@@ -251,13 +241,13 @@ Sim2dTallies trace_tallies(const Sim2dParams& p, const Shard& shard,
             const RoughOptics rough_optics(p.eta, theta, p.roughness);
             // What the tally needs of a 2D or a 3D path, from either tracer.
             auto traced_2d = [&](const RayPath& r) {
-                return Traced{r.fate, bin_of(r.dx, r.dy, p.bins),
+                return Traced{r.fate, azimuth_bin(r.dx, r.dy, p.bins),
                               r.length * optics.inv_cos_theta_t, r.chords};
             };
             auto traced_3d = [&](const RoughRayPath& r) {
                 return Traced{r.fate,
-                              theta_bin_of(r.dz, p.theta_bins) * p.bins
-                                  + bin_of(r.dx, r.dy, p.bins),
+                              theta_bin(r.dz, p.theta_bins) * p.bins
+                                  + azimuth_bin(r.dx, r.dy, p.bins),
                               r.length, r.chords};
             };
             auto trace = [&](const CircleGrid& grid, float y, Rng& rng) {
@@ -317,6 +307,7 @@ Sim2dTallies trace_tallies(const Sim2dParams& p, const Shard& shard,
                     LaneRay starts[chunk];
                     RayPath paths[chunk];
                     RoughRayPath rough_paths[chunk];
+                    Traced traced[chunk];
                     for (long long i = batch; i < p.rays;) {
                         std::size_t m = 0;
                         for (; m < chunk && i < p.rays; ++m, i += units.batches) {
@@ -324,16 +315,19 @@ Sim2dTallies trace_tallies(const Sim2dParams& p, const Shard& shard,
                             starts[m].key_lo = rng.next_u32();
                             starts[m].key_hi = rng.next_u32();
                         }
+                        // The bins first, in a loop of their own: the rays' chains
+                        // of dependent operations overlap there.
                         if (rough) {
                             lanes->trace_rough(rough_optics, starts, m, rough_paths,
                                                p.max_interactions);
-                            for (const RoughRayPath& r : std::span(rough_paths, m))
-                                add_path(traced_3d(r));
+                            for (std::size_t j = 0; j < m; ++j)
+                                traced[j] = traced_3d(rough_paths[j]);
                         } else {
                             lanes->trace(optics, starts, m, paths, p.max_interactions);
-                            for (const RayPath& r : std::span(paths, m))
-                                add_path(traced_2d(r));
+                            for (std::size_t j = 0; j < m; ++j)
+                                traced[j] = traced_2d(paths[j]);
                         }
+                        for (const Traced& t : std::span(traced, m)) add_path(t);
                     }
                 } else {
                     for (long long i = batch; i < p.rays; i += units.batches) {
