@@ -16,6 +16,20 @@ option(LOOM_FLOAT_AS_DOUBLE "Make loom::Float a double instead of a float" OFF)
 option(LOOM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(LOOM_BUILD_BENCH "Build the Google Benchmark kernels" ON)
 option(LOOM_BUILD_FUZZ "Build the libFuzzer targets of fuzz/ (clang; docs/fuzzing.md)" OFF)
+option(LOOM_BUILD_PYTHON "Build the Python module loom into build/python (docs/python.md)" ON)
+if(LOOM_BUILD_FUZZ)
+    set(LOOM_BUILD_PYTHON OFF)  # the fuzz build's sanitizers do not load into Python
+endif()
+# Debian's interpreter, whose numpy, matplotlib and pytest are Debian packages
+# (scripts/setup.sh), for the module, its tests and the plot scripts' tests; another
+# with -DPython3_EXECUTABLE.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter")
+endif()
+# The libraries go into the Python extension too, a shared object.
+if(LOOM_BUILD_PYTHON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # Flag targets, linked privately by every Loom target (pbrt-v4's pbrt_warnings/pbrt_opt idea).
 add_library(loom_warnings INTERFACE)
@@ -64,6 +78,9 @@ add_subdirectory(src/loom/inverse)
 add_subdirectory(src/loom/predict)
 add_subdirectory(src/loom/io)
 add_subdirectory(apps/loom)
+if(LOOM_BUILD_PYTHON)
+    add_subdirectory(python)
+endif()
 
 # Fixtures shared by the tests and the benchmarks (tests/support/CMakeLists.txt).
 if(LOOM_BUILD_TESTS OR LOOM_BUILD_BENCH)

@@ -17,6 +17,7 @@ packages=(
     libpcg-cpp-dev libembree-dev libopenexr-dev libimath-dev libstb-dev libpugixml-dev
     libgtest-dev libgmock-dev libbenchmark-dev
     python3-matplotlib python3-numpy
+    pybind11-dev python3-dev python3-pytest  # the Python module (docs/python.md)
     parallel  # docs/cluster.md: shards of a sweep (and their test)
     clang-14 libfuzzer-14-dev  # scripts/fuzz.sh
 )

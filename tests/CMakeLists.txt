@@ -115,3 +115,34 @@ add_test(NAME DocCommands COMMAND Python3::Interpreter ${doc_commands})
 set_tests_properties(DocCommands PROPERTIES LABELS fast TIMEOUT 600)
 add_test(NAME DocCommandsSlow COMMAND Python3::Interpreter ${doc_commands} --slow)
 set_tests_properties(DocCommandsSlow PROPERTIES LABELS slow TIMEOUT 1800)
+
+# The Python module's tests (tests/python, pytest): one ctest test per file, against the
+# module in build/python and the loom executable; the slow ones (marked slow) apart.
+if(LOOM_BUILD_PYTHON)
+    file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+    set(python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1"
+        "LOOM_EXE=$<TARGET_FILE:loom>")
+    foreach(file ${python_tests})
+        get_filename_component(name ${file} NAME_WE)
+        # test_*_slow.py: slow tests only; elsewhere tests marked slow run apart.
+        set(kinds fast)
+        file(STRINGS ${file} marked REGEX "pytest[.]mark[.]slow")
+        if(name MATCHES "_slow$")
+            set(kinds slow)
+        elseif(marked)
+            list(APPEND kinds slow)
+        endif()
+        foreach(kind ${kinds})
+            set(select "not slow")
+            if(kind STREQUAL "slow")
+                set(select "slow")
+            endif()
+            add_test(NAME python.${name}.${kind}
+                COMMAND Python3::Interpreter -m pytest -q -p no:cacheprovider -m ${select}
+                    ${file}
+                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+            set_tests_properties(python.${name}.${kind} PROPERTIES LABELS ${kind}
+                ENVIRONMENT "${python_env}" TIMEOUT 1800)
+        endforeach()
+    endforeach()
+endif()

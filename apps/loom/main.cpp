@@ -6,38 +6,14 @@
 #include <loom/core/error.h>
 #include <loom/core/error_line.h>
 #include <loom/core/interrupt.h>
-#include <loom/core/log.h>
-#include <loom/core/parallel.h>
 
-#include "commands.h"
+#include "command_line.h"
 
 int main(int argc, char** argv) {
     CLI::App app{
         "Loom predicts how a woven fabric looks from the threads it is made of."};
     app.name("loom");
-    app.require_subcommand(1);
-    app.fallthrough();  // global options may also follow the subcommand
-    int threads = 0;
-    bool quiet = false, verbose = false;
-    app.add_option("--threads", threads, "Worker threads (0 = all cores)")
-        ->check(CLI::NonNegativeNumber);
-    app.add_flag("-q,--quiet", quiet, "Warnings and errors only; no progress bars");
-    app.add_flag("-v,--verbose", verbose, "Debug messages");
-    app.parse_complete_callback([&] {
-        loom::init_logging(quiet     ? loom::Verbosity::Quiet
-                           : verbose ? loom::Verbosity::Verbose
-                                     : loom::Verbosity::Normal);
-        loom::set_thread_count(threads);
-    });
-    loom::app::add_fit_command(app);
-    loom::app::add_furnace_command(app);
-    loom::app::add_invert_command(app);
-    loom::app::add_merge_command(app);
-    loom::app::add_predict_command(app);
-    loom::app::add_render_command(app);
-    loom::app::add_sim2d_command(app);
-    loom::app::add_sim3d_command(app);
-    loom::app::add_weave_command(app);
+    loom::app::add_command_line(app);
 
     // An exception that escapes where none may (a destructor, a noexcept function)
     // still ends in the one error line, not in the runtime's abort message.

@@ -26,6 +26,10 @@ InterruptGuard::~InterruptGuard() {
     sigaction(SIGINT, &g_previous, nullptr);
 }
 
+void request_interrupt() {
+    g_interrupted.store(true);
+}
+
 const std::atomic<bool>& InterruptGuard::flag() const {
     return g_interrupted;
 }

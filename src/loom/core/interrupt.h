@@ -19,6 +19,11 @@ public:
     bool interrupted() const { return flag().load(); }
 };
 
+/// Asks the loops that watch the current InterruptGuard's flag to stop, as a Ctrl-C
+/// would: how an embedding cancels a run (the Python module, when its progress callback
+/// raises).
+void request_interrupt();
+
 /// Thrown by a command after it has written the work finished before a Ctrl-C; the CLI
 /// exits with 130 (128 + SIGINT), as shells expect of an interrupted program.
 struct Interrupted {};

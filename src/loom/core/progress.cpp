@@ -9,6 +9,8 @@ namespace loom {
 
 namespace {
 std::atomic<bool> g_progress_enabled{true};
+std::mutex g_observer_mutex;
+ProgressObserver g_observer;
 
 std::string format_seconds(double s) {
     char buf[32];
@@ -26,10 +28,23 @@ void set_progress_enabled(bool enabled) {
     g_progress_enabled = enabled;
 }
 
+void set_progress_observer(ProgressObserver observer) {
+    std::lock_guard lock(g_observer_mutex);
+    g_observer = std::move(observer);
+}
+
+namespace {
+ProgressObserver current_observer() {
+    std::lock_guard lock(g_observer_mutex);
+    return g_observer;
+}
+}  // namespace
+
 ProgressBar::ProgressBar(std::string label, std::uint64_t total)
     : m_label(std::move(label)),
       m_total(std::max<std::uint64_t>(total, 1)),
       m_enabled(g_progress_enabled && isatty(STDERR_FILENO)),
+      m_observer(current_observer()),
       m_start(std::chrono::steady_clock::now()),
       m_last_draw(m_start) {}
 
@@ -39,7 +54,7 @@ ProgressBar::~ProgressBar() {
 
 void ProgressBar::advance(std::uint64_t n) {
     std::uint64_t done = m_done.fetch_add(n, std::memory_order_relaxed) + n;
-    if (!m_enabled) return;
+    if (!m_enabled && !m_observer) return;
     // Redraw from whichever thread gets the lock; the others skip rather than wait.
     std::unique_lock lock(m_draw_mutex, std::try_to_lock);
     if (!lock.owns_lock()) return;
@@ -53,10 +68,12 @@ void ProgressBar::finish() {
     std::lock_guard lock(m_draw_mutex);
     if (m_finished) return;
     m_finished = true;
-    if (m_enabled) draw(m_done.load(), true);
+    draw(m_done.load(), true);
 }
 
 void ProgressBar::draw(std::uint64_t done, bool final) {
+    if (m_observer) m_observer(m_label, std::min(done, m_total), m_total);
+    if (!m_enabled) return;
     double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
     std::string line =

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <string>
 
@@ -10,6 +11,16 @@ namespace loom {
 
 /// Globally allows (default) or forbids progress bars; `--quiet` forbids them.
 void set_progress_enabled(bool enabled);
+
+/// \brief Receives every progress bar's state (its label, work done, total) about ten
+/// times a second and once at its end, whether or not the bar is drawn: how an embedding
+/// (the Python module) reports progress. Called from whichever thread advanced the bar,
+/// one call at a time per bar.
+using ProgressObserver = std::function<void(const std::string& label, std::uint64_t done,
+                                            std::uint64_t total)>;
+
+/// Installs \p observer (empty: none) for the bars created from now on.
+void set_progress_observer(ProgressObserver observer);
 
 /// \brief The text of a progress line: label, bar, percentage and the ETA (or, when
 /// \p final, the total time), e.g. "furnace [=====     ]  50.0% ETA 10s".
@@ -39,7 +50,8 @@ private:
 
     std::string m_label;
     std::uint64_t m_total;
-    bool m_enabled;
+    bool m_enabled;               ///< drawn on the terminal
+    ProgressObserver m_observer;  ///< the observer when the bar was made
     bool m_finished = false;
     std::atomic<std::uint64_t> m_done{0};
     std::chrono::steady_clock::time_point m_start;

@@ -48,13 +48,16 @@ nlohmann::ordered_json fiber_to_json(const inverse::FiberParams& params,
 }
 
 inverse::FiberParams read_fiber_file(const std::filesystem::path& path) {
-    const std::string where = path.string();
-    const nlohmann::json doc = read_json_document(path, {"loom.thread/1"});
+    return fiber_from_json(read_json_document(path, {"loom.thread/1"}), path.string());
+}
+
+inverse::FiberParams fiber_from_json(const nlohmann::json& doc,
+                                     const std::string& where) {
     const std::string model = optional_field<std::string>(doc, "model", "thread", where);
     if (model == "chiang") return read_chiang(doc, where);
     require(model == "thread",
             fmt::format("model '{}' is neither 'thread' nor 'chiang'", model), where);
-    return read_thread_file(path);
+    return thread_from_json(doc, where);
 }
 
 }  // namespace loom::io

@@ -4,6 +4,7 @@
 // fit_json.h) or one Chiang fiber ("model": "chiang").
 
 #include <filesystem>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -21,5 +22,9 @@ nlohmann::ordered_json fiber_to_json(const inverse::FiberParams& params,
 /// thread), validating it as its BCSDF does. Throws Error naming the file for malformed
 /// JSON, another schema or model, missing fields or values out of range.
 inverse::FiberParams read_fiber_file(const std::filesystem::path& path);
+
+/// read_fiber_file's reading of a parsed document (its schema not checked), errors
+/// naming \p where.
+inverse::FiberParams fiber_from_json(const nlohmann::json& doc, const std::string& where);
 
 }  // namespace loom::io

@@ -98,9 +98,11 @@ ordered_json thread_to_json(const fiber::ThreadParams<double, 3>& t,
 }
 
 fiber::ThreadParams<double, 3> read_thread_file(const std::filesystem::path& path) {
-    const std::string where = path.string();
-    const nlohmann::json doc = read_json_document(path, {"loom.thread/1"});
+    return thread_from_json(read_json_document(path, {"loom.thread/1"}), path.string());
+}
 
+fiber::ThreadParams<double, 3> thread_from_json(const nlohmann::json& doc,
+                                                const std::string& where) {
     const std::string model = optional_field<std::string>(doc, "model", "thread", where);
     if (model != "thread")
         throw Error(fmt::format("holds a fiber of model '{}', not a thread BCSDF", model),

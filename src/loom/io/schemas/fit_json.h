@@ -36,4 +36,9 @@ nlohmann::ordered_json thread_to_json(const fiber::ThreadParams<double, 3>& thre
 /// malformed JSON, a different schema, missing fields or values out of range.
 fiber::ThreadParams<double, 3> read_thread_file(const std::filesystem::path& path);
 
+/// read_thread_file's reading of a parsed document (its schema not checked), errors
+/// naming \p where.
+fiber::ThreadParams<double, 3> thread_from_json(const nlohmann::json& doc,
+                                                const std::string& where);
+
 }  // namespace loom::io
