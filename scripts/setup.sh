@@ -18,6 +18,7 @@ packages=(
     libgtest-dev libgmock-dev libbenchmark-dev
     python3-matplotlib python3-numpy
     pybind11-dev python3-dev python3-pytest  # the Python module (docs/python.md)
+    libcpp-httplib-dev chromium  # loom serve (docs/serve.md) and its browser test
     parallel  # docs/cluster.md: shards of a sweep (and their test)
     clang-14 libfuzzer-14-dev  # scripts/fuzz.sh
 )

@@ -13,13 +13,14 @@ add_library(loom_cli STATIC
     plotting.cpp   plotting.h
     predict_command.cpp
     render_command.cpp
+    serve_command.cpp
     sim2d_command.cpp
     weave_command.cpp
 )
 target_include_directories(loom_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(loom_cli
     PUBLIC CLI11::CLI11
-    PRIVATE loom_io loom_predict loom_inverse loom_render loom_fit loom_yarn loom_sim2d
+    PRIVATE loom_serve loom_io loom_predict loom_inverse loom_render loom_fit loom_yarn loom_sim2d
             loom_fiber loom_core nlohmann_json::nlohmann_json loom_warnings)
 # --plot runs the matplotlib script from the source tree.
 target_compile_definitions(loom_cli PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -33,6 +33,7 @@ void add_command_line(CLI::App& app) {
     add_merge_command(app);
     add_predict_command(app);
     add_render_command(app);
+    add_serve_command(app);
     add_sim2d_command(app);
     add_sim3d_command(app);
     add_weave_command(app);

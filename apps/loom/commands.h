@@ -13,6 +13,7 @@ void add_invert_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
 void add_predict_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_serve_command(CLI::App& app);
 void add_sim2d_command(CLI::App& app);
 void add_sim3d_command(CLI::App& app);
 void add_weave_command(CLI::App& app);

@@ -28,8 +28,9 @@ CliRun run(const std::string& args) {
 }
 
 /// The subcommands main.cpp registers, in the order `loom --help` lists them.
-const std::vector<std::string> k_subcommands = {
-    "fit", "furnace", "invert", "merge", "predict", "render", "sim2d", "sim3d", "weave"};
+const std::vector<std::string> k_subcommands = {"fit",     "furnace", "invert", "merge",
+                                                "predict", "render",  "serve",  "sim2d",
+                                                "sim3d",   "weave"};
 
 /// The name and the description of each line of the "Subcommands:" section of \p help,
 /// in order.

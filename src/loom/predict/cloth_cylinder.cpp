@@ -33,8 +33,18 @@ Eigen::Matrix4d light_to_world(const ClothCylinder& c) {
     return translate * m;
 }
 
-/// The cylinder's open tube, in the scene.
+/// The cylinder's open tube, or the flat swatch, in the scene.
 render::TriangleMesh cloth_tube(const ClothCylinder& c) {
+    if (c.flat) {
+        // unit_rectangle's normal +z turned to -y (towards the camera), u along x, v
+        // along z.
+        render::TriangleMesh swatch = render::unit_rectangle();
+        Eigen::Matrix4d m =
+            affine(Eigen::Vector3d(c.radius, c.height / 2, 1).asDiagonal());
+        m = Eigen::Matrix4d(rotation(Eigen::Vector3d::UnitX(), 90) * m);
+        render::transform_mesh(m, swatch);
+        return swatch;
+    }
     render::TriangleMesh tube = render::unit_tube();
     render::transform_mesh(
         render::cylinder_frame({0, 0, -c.height / 2}, {0, 0, c.height / 2}, c.radius),

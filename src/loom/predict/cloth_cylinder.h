@@ -11,9 +11,9 @@
 namespace loom::predict {
 
 /// \brief The scene `loom predict` shows its cloth in: woven cloth wrapped around a
-/// cylinder, lit by a square area light to the left of the camera and a dim sky. These
-/// values are scenes/fabric_cylinder.xml's (its twin as an example scene, which the
-/// tests hold to the same pixels); lengths in mm.
+/// cylinder (or laid flat), lit by a square area light to the left of the camera and a
+/// dim sky. These values are scenes/fabric_cylinder.xml's (its twin as an example scene,
+/// which the tests hold to the same pixels); lengths in mm.
 struct ClothCylinder {
     double radius = 30, height = 80;  ///< the open cylinder, its axis z, centred at 0
     int res = 384, spp = 64;          ///< square image size and samples per pixel
@@ -25,6 +25,9 @@ struct ClothCylinder {
     double light_scale = 15, light_tilt_deg = -90, light_turn_deg = -35;
     Eigen::Vector3d light_position{-90, -130, 50};
     float light_radiance = 200, sky_radiance = 0.03f;
+    /// A flat swatch instead of the tube: the rectangle 2 radius wide and height high in
+    /// the plane y = 0, facing the camera (loom serve's flat view).
+    bool flat = false;
 };
 
 /// \brief The fabric of a woven patch (render::fabric_from_patch, height scale 1) at its

@@ -463,17 +463,19 @@ render::Image read_image(const std::filesystem::path& path, double exposure_stop
     return image;
 }
 
-void write_image(const std::filesystem::path& path, const render::Image& image) {
-    const std::string where = path.string();
-    const Format format = format_of(path);
-    check_size("image", image.width, image.height, where);
+std::string encode_image(const render::Image& image, const std::string& name) {
+    const Format format = format_of(name);
+    check_size("image", image.width, image.height, name);
     require(image.pixels.size() == std::size_t(image.width) * std::size_t(image.height),
             fmt::format("the {} x {} image holds {} pixels", image.width, image.height,
                         image.pixels.size()),
-            where);
-    const std::string bytes = converting_errors(
-        "cannot write the image", where, [&] { return encode(format, image, where); });
-    write_file_atomic(path, bytes);
+            name);
+    return converting_errors("cannot write the image", name,
+                             [&] { return encode(format, image, name); });
+}
+
+void write_image(const std::filesystem::path& path, const render::Image& image) {
+    write_file_atomic(path, encode_image(image, path.string()));
 }
 
 }  // namespace loom::io

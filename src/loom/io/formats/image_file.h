@@ -64,4 +64,8 @@ render::Image read_image(const std::filesystem::path& path, double exposure_stop
 /// empty or oversized image, or a failed write; the old file, if any, is then intact.
 void write_image(const std::filesystem::path& path, const render::Image& image);
 
+/// \brief The bytes write_image() would write to a file named \p name (its extension
+/// chooses the format), for a network reply. Throws Error naming \p name as write_image.
+std::string encode_image(const render::Image& image, const std::string& name);
+
 }  // namespace loom::io
