@@ -12,7 +12,7 @@ target_compile_definitions(loom_fuzz_support
 # fuzz_<name> is built from fuzz_<name>.cpp and seeded from corpus/<name>/.
 set(LOOM_FUZZ_TARGETS
     wif scene_xml scene_build patch thread sim2d sim3d sim2d_part capture circles obj ply
-    curve hair exr png_jpeg pfm)
+    curve hair exr png_jpeg pfm serve_settings)
 add_custom_target(fuzzers)
 foreach(name IN LISTS LOOM_FUZZ_TARGETS)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
@@ -20,3 +20,4 @@ foreach(name IN LISTS LOOM_FUZZ_TARGETS)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     add_dependencies(fuzzers fuzz_${name})
 endforeach()
+target_link_libraries(fuzz_serve_settings PRIVATE loom_serve)

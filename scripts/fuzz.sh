@@ -26,7 +26,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 
 targets_all=(wif scene_xml scene_build patch thread sim2d sim3d sim2d_part capture circles obj ply
-             curve hair exr png_jpeg pfm)
+             curve hair exr png_jpeg pfm serve_settings)
 build_dir="${FUZZ_BUILD_DIR:-$root/build-fuzz}"
 out="${FUZZ_OUT:-$root/out/fuzz}"
 rss_mb="${FUZZ_RSS_MB:-2048}"
@@ -48,7 +48,7 @@ dict_of() {
     case "$1" in
         wif) echo wif ;;
         scene_xml | scene_build) echo scene_xml ;;
-        patch | thread | sim2d | sim3d | sim2d_part | capture) echo json ;;
+        patch | thread | sim2d | sim3d | sim2d_part | capture | serve_settings) echo json ;;
         obj) echo obj ;;
         ply) echo ply ;;
     esac

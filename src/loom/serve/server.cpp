@@ -150,19 +150,30 @@ struct Server::State {
     }
 
     /// The session a request names (?session=ID; "default" if none); a new one when
-    /// \p create, replacing the least recently used beyond k_max_sessions.
+    /// \p create, with the default settings and its cloth started before anyone sees
+    /// it, replacing the least recently used beyond k_max_sessions.
     std::shared_ptr<Session> session_of(const httplib::Request& req, bool create) {
         const std::string id =
             req.has_param("session") ? req.get_param_value("session") : "default";
         static const std::regex valid("[A-Za-z0-9_-]{1,64}");
         require(std::regex_match(id, valid),
                 "a session id is 1 to 64 letters, digits, '-' or '_'", "request");
-        std::shared_ptr<Session> evicted, s;
+        std::shared_ptr<Session> evicted, s, fresh;
         {
             std::lock_guard lock(mutex);
-            auto it = sessions.find(id);
+            const auto it = sessions.find(id);
+            if (it != sessions.end()) {
+                it->second->used = std::chrono::steady_clock::now();
+                return it->second;
+            }
+            require(create, fmt::format("no session '{}'", id), "session");
+        }
+        fresh = std::make_shared<Session>();
+        apply(*fresh, json::object());  // takes the lock itself
+        {
+            std::lock_guard lock(mutex);
+            auto it = sessions.find(id);  // another request may have made it meanwhile
             if (it == sessions.end()) {
-                require(create, fmt::format("no session '{}'", id), "session");
                 if (sessions.size() >= k_max_sessions) {
                     auto oldest = sessions.end();
                     for (auto j = sessions.begin(); j != sessions.end(); ++j)
@@ -173,14 +184,13 @@ struct Server::State {
                     evicted = oldest->second;
                     sessions.erase(oldest);
                 }
-                auto fresh = std::make_shared<Session>();
-                fresh->settings = sessions.at("default")->settings;
-                it = sessions.emplace(id, fresh).first;
+                it = sessions.emplace(id, std::move(fresh)).first;
             }
             it->second->used = std::chrono::steady_clock::now();
             s = it->second;
         }
-        evicted.reset();  // its cloth stops outside the lock
+        evicted.reset();  // its cloth stops outside the lock, and so does an unused
+        fresh.reset();    // fresh one
         return s;
     }
 
