@@ -284,12 +284,15 @@ int exit_status_after_ctrl_c(const std::string& args, int seconds) {
 TEST(Cli, Sim2dCtrlCWritesWhatFinishedAndExits130) {
     auto path = std::filesystem::temp_directory_path()
                 / ("loom_cli_int_" + std::to_string(::getpid()) + ".json");
-    // A run far too long to finish, interrupted after two seconds.
-    EXPECT_EQ(exit_status_after_ctrl_c(
-                  "sim2d --fibers random --fiber-radius 0.5 --configs 500 -q --out "
-                      + path.string(),
-                  2),
-              130);
+    // A run far too long to finish, interrupted after two seconds: few packings (built
+    // in a moment, even on a loaded machine) of very many rays each.
+    EXPECT_EQ(
+        exit_status_after_ctrl_c(
+            "sim2d --fibers random --fiber-radius 0.5 --configs 20 --rays 100000000 "
+            "-q --out "
+                + path.string(),
+            2),
+        130);
     std::ifstream in(path);
     ASSERT_TRUE(in) << "no output written";
     auto j = nlohmann::json::parse(in);
