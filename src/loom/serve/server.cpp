@@ -281,7 +281,10 @@ struct Server::State {
     }
 
     void image_reply(httplib::Response& res, const std::optional<render::Image>& image,
-                     const std::string& name, const char* type) {
+                     const ClothJob::Status& status, const std::string& name,
+                     const char* type) {
+        if (!image && status.stage == "failed")
+            return reply_error(res, "the cloth failed: " + status.error, 400);
         if (!image)
             return reply_error(res, "no image yet: the cloth is being woven", 503);
         res.set_header("Cache-Control", "no-store");
@@ -324,8 +327,9 @@ struct Server::State {
                                            httplib::Response& res) {
                 const auto s = session_of(req, false);
                 const auto job = job_of(*s);
-                if (!top) job->wait_for(0, k_first_image);
-                image_reply(res, top ? job->top() : job->image(), name, type);
+                const ClothJob::Status status =
+                    top ? job->status() : job->wait_for(0, k_first_image);
+                image_reply(res, top ? job->top() : job->image(), status, name, type);
             };
         };
         http.Get("/preview.png", image_route("preview.png", "image/png", false));
