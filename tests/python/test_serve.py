@@ -4,7 +4,6 @@ requests answered with one line while the server goes on, 20 clients at once, an
 stopping it cleanly."""
 
 import json
-import os
 import threading
 
 import numpy as np
