@@ -26,6 +26,21 @@ sim2d::CrossSection section(double r) {
                    : sim2d::random_packing({10, r, 0.05, 20000}, pack_rng);
 }
 
+/// The fiber radii every tracer is timed at, in tenths (100: the single circle).
+void fiber_radii(benchmark::internal::Benchmark* b) {
+    for (int r : {4, 5, 10, 20, 40, 100}) b->Arg(r);
+}
+/// Those of them whose sections have per-ray fiber lists (over 32 fibers).
+void listed_fiber_radii(benchmark::internal::Benchmark* b) {
+    for (int r : {4, 5, 10}) b->Arg(r);
+}
+
+/// The (fiber radius in tenths, GGX alpha in thousandths) sim3d is timed at.
+void rough_cases(benchmark::internal::Benchmark* b) {
+    for (int r : {5, 10, 20, 40, 100}) b->Args({r, 100});
+    b->Args({10, 0});
+}
+
 /// Times \p trace(y, rng) over rays stratified across the thread's diameter and reports
 /// the chords per ray.
 template <typename Trace>
@@ -53,14 +68,7 @@ void BM_Sim2dTrace(benchmark::State& state) {
     state.counters["grid"] = grid.resolution();
     state.counters["block_fill"] = grid.block_fill();
 }
-BENCHMARK(BM_Sim2dTrace)
-    ->Name("sim2d/trace/r")
-    ->Arg(4)
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(40)
-    ->Arg(100);
+BENCHMARK(BM_Sim2dTrace)->Name("sim2d/trace/r")->Apply(fiber_radii);
 
 /// The yardstick (sim2d_yardstick.h: plain scalar double precision) on the same packings
 /// and rays; the argument is r in tenths.
@@ -72,14 +80,7 @@ void BM_Sim2dYardstick(benchmark::State& state) {
     time_rays(state,
               [&](float y, Rng& rng) { return Path{std::max(0, tracer.trace(y, rng))}; });
 }
-BENCHMARK(BM_Sim2dYardstick)
-    ->Name("sim2d/yardstick/r")
-    ->Arg(4)
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(40)
-    ->Arg(100);
+BENCHMARK(BM_Sim2dYardstick)->Name("sim2d/yardstick/r")->Apply(fiber_radii);
 
 /// Times \p trace(rays, out) of the lane tracer over 4096 rays per call, the rays
 /// stratified as in time_rays, each with its key.
@@ -120,19 +121,12 @@ void BM_Sim2dLanes(benchmark::State& state) {
 }
 BENCHMARK(BM_Sim2dLanes<sim2d::LaneTracer::Query::Lists>)
     ->Name("sim2d/lanes/r")
-    ->Arg(4)
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(40)
-    ->Arg(100);
+    ->Apply(fiber_radii);
 // The same with every fiber tested in all lanes (the query before per-ray lists), where
 // the sections have lists (over 32 fibers).
 BENCHMARK(BM_Sim2dLanes<sim2d::LaneTracer::Query::AllLanes>)
     ->Name("sim2d/lanes_all_fibers/r")
-    ->Arg(4)
-    ->Arg(5)
-    ->Arg(10);
+    ->Apply(listed_fiber_radii);
 
 /// The 3D trace through rough fibers (loom sim3d) at the same packings, theta_i = 0;
 /// the second argument is the GGX roughness in thousandths.
@@ -158,24 +152,12 @@ void BM_Sim3dLanes(benchmark::State& state) {
 }
 BENCHMARK(BM_Sim3dLanes<sim2d::LaneTracer::Query::Lists>)
     ->Name("sim3d/lanes/r/alpha")
-    ->Args({5, 100})
-    ->Args({10, 0})
-    ->Args({10, 100})
-    ->Args({20, 100})
-    ->Args({40, 100})
-    ->Args({100, 100});
+    ->Apply(rough_cases);
 BENCHMARK(BM_Sim3dLanes<sim2d::LaneTracer::Query::AllLanes>)
     ->Name("sim3d/lanes_all_fibers/r/alpha")
     ->Args({5, 100})
     ->Args({10, 100});
 
-BENCHMARK(BM_Sim3dTrace)
-    ->Name("sim3d/trace/r/alpha")
-    ->Args({5, 100})
-    ->Args({10, 0})
-    ->Args({10, 100})
-    ->Args({20, 100})
-    ->Args({40, 100})
-    ->Args({100, 100});
+BENCHMARK(BM_Sim3dTrace)->Name("sim3d/trace/r/alpha")->Apply(rough_cases);
 
 }  // namespace

@@ -10,7 +10,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     return loom::fuzz::expect_errors([&] {
-        const nlohmann::json doc = nlohmann::json::parse(data, data + size, nullptr, false);
+        const nlohmann::json doc =
+            nlohmann::json::parse(data, data + size, nullptr, false);
         if (doc.is_discarded()) return;  // the server answers "not JSON"
         const loom::serve::ClothSettings s = loom::serve::updated({}, doc);
         (void)loom::serve::to_json(s).dump();

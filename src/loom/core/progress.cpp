@@ -12,6 +12,11 @@ std::atomic<bool> g_progress_enabled{true};
 std::mutex g_observer_mutex;
 ProgressObserver g_observer;
 
+ProgressObserver current_observer() {
+    std::lock_guard lock(g_observer_mutex);
+    return g_observer;
+}
+
 std::string format_seconds(double s) {
     char buf[32];
     if (s < 60)
@@ -32,13 +37,6 @@ void set_progress_observer(ProgressObserver observer) {
     std::lock_guard lock(g_observer_mutex);
     g_observer = std::move(observer);
 }
-
-namespace {
-ProgressObserver current_observer() {
-    std::lock_guard lock(g_observer_mutex);
-    return g_observer;
-}
-}  // namespace
 
 ProgressBar::ProgressBar(std::string label, std::uint64_t total)
     : m_label(std::move(label)),

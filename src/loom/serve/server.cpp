@@ -43,10 +43,21 @@ const std::vector<std::string> k_patterns = {
 struct Session {
     std::mutex mutex;
     ClothSettings settings;
-    yarn::WeaveDraft draft;               ///< the settings' draft (for the page's grid)
+    json grid;  ///< the settings' draft's repeat, as the page draws it (grid_of)
     std::shared_ptr<const ClothJob> job;  ///< handlers hold it while they read it
     std::chrono::steady_clock::time_point used = std::chrono::steady_clock::now();
 };
+
+/// The repeat of \p draft (its first 64 x 64 threads) as the page draws it: ends, picks
+/// and a '1' per cell where the warp is over, pick by pick.
+json grid_of(const yarn::WeaveDraft& draft) {
+    const yarn::WeaveDraft repeat = yarn::crop(draft, yarn::minimal_repeat(draft));
+    const int ends = std::min(repeat.ends, 64), picks = std::min(repeat.picks, 64);
+    std::string over;
+    for (int p = 0; p < picks; ++p)
+        for (int e = 0; e < ends; ++e) over += repeat.over(e, p) ? '1' : '0';
+    return {{"ends", ends}, {"picks", picks}, {"warp_over", over}};
+}
 
 /// A thread (a preset or an upload) or a draft (an example or an upload), by id.
 struct Thread {
@@ -141,7 +152,7 @@ struct Server::State {
                                thread_of(s.weft, "weft")};
             yarn::validate(yarn::resolved({s.ends_per_cm, s.picks_per_cm}, inputs.draft));
             session.settings = s;
-            session.draft = inputs.draft;
+            session.grid = grid_of(inputs.draft);
             old = std::move(session.job);
             session.job = std::make_shared<const ClothJob>(s, std::move(inputs));
         }
@@ -204,14 +215,7 @@ struct Server::State {
         {
             std::lock_guard lock(s.mutex);
             out["settings"] = to_json(s.settings);
-            const yarn::WeaveDraft repeat =
-                yarn::crop(s.draft, yarn::minimal_repeat(s.draft));
-            const int ends = std::min(repeat.ends, 64),
-                      picks = std::min(repeat.picks, 64);
-            std::string over;
-            for (int p = 0; p < picks; ++p)
-                for (int e = 0; e < ends; ++e) over += repeat.over(e, p) ? '1' : '0';
-            out["draft"] = {{"ends", ends}, {"picks", picks}, {"warp_over", over}};
+            out["draft"] = s.grid;
         }
         out["stage"] = st.stage;
         out["samples"] = st.samples;
