@@ -53,6 +53,8 @@ find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(pugixml REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(PNG REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
 # The fuzz build (scripts/fuzz.sh, build-fuzz/): every Loom target instrumented for

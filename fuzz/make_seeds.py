@@ -4,7 +4,8 @@
 Run from the repository root (python3 fuzz/make_seeds.py); it overwrites only the files it
 names. The seeds are small valid files of each format, plus copies of the scenes/ files
 that fit (relative paths made local to the fuzz scratch directory). JPEG seeds are not
-made here: fuzz/corpus/png_jpeg/*.jpg were written once with stb_image_write.
+made here: fuzz/corpus/png_jpeg/*.jpg were written once, with stb_image_write (baseline)
+and Pillow (progressive).
 """
 
 import json

@@ -15,6 +15,7 @@ packages=(
     build-essential cmake ninja-build pkg-config clang-format
     libtbb-dev libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
     libpcg-cpp-dev libembree-dev libopenexr-dev libimath-dev libstb-dev libpugixml-dev
+    libjpeg62-turbo-dev libpng-dev  # decoding JPEG and PNG (stb writes PNG)
     libgtest-dev libgmock-dev libbenchmark-dev
     python3-matplotlib python3-numpy
     pybind11-dev python3-dev python3-pytest  # the Python module (docs/python.md)

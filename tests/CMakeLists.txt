@@ -85,7 +85,7 @@ loom_test_suite(io_tests LABEL fast
             io/schemas/fit_json_test.cpp io/schemas/json_read_test.cpp
             io/schemas/sim2d_json_test.cpp io/schemas/sim2d_part_test.cpp
             io/schemas/sim2d_read_test.cpp
-    LIBS loom_io OpenEXR::OpenEXR)
+    LIBS loom_io OpenEXR::OpenEXR JPEG::JPEG)
 target_compile_definitions(io_tests PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 loom_test_suite(app_tests LABEL fast

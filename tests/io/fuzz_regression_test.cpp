@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <loom/core/error.h>
 #include <loom/io/formats/image_file.h>
@@ -40,7 +41,8 @@ struct TargetReader {
 /// The fuzz targets that have regression inputs, by directory name.
 const std::map<std::string, TargetReader>& readers() {
     static const std::map<std::string, TargetReader> r = {
-        // fuzz_png_jpeg reads its input as .png, then as .jpg: stb decodes by content.
+        // fuzz_png_jpeg reads its input as .png, then as .jpg: read_image decodes by
+        // content.
         {"exr", {".exr", [](const fs::path& p) { (void)read_image(p); }}},
         {"ply", {".ply", [](const fs::path& p) { (void)read_mesh_file(p); }}},
         {"png_jpeg", {".jpg", [](const fs::path& p) { (void)read_image(p); }}},
@@ -106,21 +108,55 @@ const fs::path k_png_jpeg =
     fs::path(LOOM_SOURCE_DIR) / "tests/io/fuzz_regressions/png_jpeg";
 
 // fuzz_png_jpeg's first find: a DHT segment listing 433 codes, which stb_image 2.27
-// writes past its 257 code lengths (UBSan: index 257 out of bounds).
+// wrote past its 257 code lengths (UBSan: index 257 out of bounds). JPEG is now
+// libjpeg-turbo's, which refuses the table.
 TEST(FuzzRegressions, JpegHuffmanTableWithTooManyCodes) {
     for (const char* name : {"input.jpg", "input.png"})
-        EXPECT_NE(read_image_error(k_png_jpeg / "dht_433_codes.jpg", name)
-                      .find("a Huffman table at byte 385 lists 433 codes"),
-                  std::string::npos)
+        EXPECT_EQ(read_image_error(k_png_jpeg / "dht_433_codes.jpg", name),
+                  "corrupt or truncated JPEG file (Bogus Huffman table definition)")
+            << name;
+}
+
+// Its third: entropy-coded data that runs out of bits mid-code, after which stb_image
+// 2.27 shifted by 24 minus a negative bit count (UBSan: shift exponent 35), the reason
+// JPEG went to libjpeg-turbo; it stops at the stray bytes before the next marker.
+TEST(FuzzRegressions, JpegEntropyDataThatRunsOutOfBits) {
+    for (const char* name : {"input.jpg", "input.png"})
+        EXPECT_EQ(
+            read_image_error(k_png_jpeg / "code_bits_negative.jpg", name),
+            "corrupt or truncated JPEG file (Corrupt JPEG data: 51 extraneous bytes "
+            "before marker 0xc0)")
             << name;
 }
 
 // Its second: a 117-byte PNG whose second IDAT chunk declares 1.7 GB, for which stb
-// grows its buffer to 2 GiB before it finds the data missing.
+// grew its buffer to 2 GiB before it found the data missing. PNG is now libpng's, which
+// checks each chunk's CRC (this file's first IDAT fails it) and reads the data as it
+// comes; the same chunk after a header whose CRC is intact runs out of file.
 TEST(FuzzRegressions, PngChunkLongerThanTheFile) {
-    EXPECT_NE(read_image_error(k_png_jpeg / "idat_length_past_end.png", "input.png")
-                  .find("chunk 'IDAT' at byte 81 declares 1736441904 bytes"),
-              std::string::npos);
+    const std::string input = file_bytes(k_png_jpeg / "idat_length_past_end.png");
+    test::TempDir dir("fuzz_regression_png");
+    const auto error_of = [&](const std::string& bytes) {
+        try {
+            (void)read_image(dir.write("input.png", bytes));
+        } catch (const Error& e) {
+            return e.message();
+        }
+        return std::string();
+    };
+    EXPECT_EQ(error_of(input), "corrupt or truncated PNG file (IDAT: CRC error)");
+    // A 1 x 1 grey PNG's signature and IHDR, then the same 1.7 GB IDAT.
+    const std::string ihdr("IHDR\0\0\0\1\0\0\0\1\x08\0\0\0\0", 17);
+    const auto be32 = [](unsigned long v) {
+        return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+    };
+    const std::string header =
+        std::string("\x89PNG\r\n\x1a\n", 8) + be32(13) + ihdr
+        + be32(crc32(0, reinterpret_cast<const Bytef*>(ihdr.data()), uInt(ihdr.size())));
+    const std::string second_idat = input.substr(81);
+    ASSERT_EQ(second_idat.substr(4, 4), "IDAT");
+    EXPECT_EQ(error_of(header + second_idat),
+              "corrupt or truncated PNG file (the file ends inside a chunk)");
 }
 
 // fuzz_exr's find: a header attribute that declares more bytes than the file holds, for

@@ -18,11 +18,13 @@ add_library(loom_io STATIC
     # Other programs' file formats: meshes, curves, images, WIF, circles
     formats/circles_file.cpp     formats/circles_file.h
     formats/curve_file.cpp       formats/curve_file.h
+    formats/error_jump.h
     formats/exr_input.cpp        formats/exr_input.h
     formats/image_file.cpp       formats/image_file.h
     formats/mesh_file.cpp        formats/mesh_file.h
+    formats/jpeg_input.cpp       formats/jpeg_input.h
     formats/patch_export.cpp     formats/patch_export.h
-    formats/stb_input.cpp        formats/stb_input.h
+    formats/png_input.cpp        formats/png_input.h
     formats/text_scan.cpp        formats/text_scan.h
     formats/wif_file.cpp         formats/wif_file.h
     # Loom's own JSON documents, each schema's reader and writer in one file
@@ -35,5 +37,5 @@ add_library(loom_io STATIC
 )
 target_link_libraries(loom_io PUBLIC loom_inverse loom_sim2d loom_fit loom_yarn loom_render
     loom_core nlohmann_json::nlohmann_json PRIVATE pugixml::pugixml loom_warnings)
-target_link_libraries(loom_io PRIVATE OpenEXR::OpenEXR)
+target_link_libraries(loom_io PRIVATE OpenEXR::OpenEXR JPEG::JPEG PNG::PNG)
 target_include_directories(loom_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})

@@ -1,7 +1,8 @@
 // read_image / write_image: bit-exact EXR and PFM round trips, PNG within 8-bit
 // quantisation, the sRGB curve against reference values, EXR files written here with
 // OpenEXR itself (half, uint, Y only, data window != display window), PNGs assembled by
-// hand (greyscale, 16-bit), a JPEG from stb, exposure, and the errors for bad files.
+// hand (greyscale, 16-bit), JPEGs from stb and from libjpeg (progressive, greyscale),
+// exposure, and the errors for bad files.
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STB_IMAGE_WRITE_STATIC
@@ -9,6 +10,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>  // jpeglib.h needs FILE and size_t declared before it
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -24,6 +27,7 @@
 #include <ImfOutputFile.h>
 #include <ImfRgbaFile.h>
 #include <gtest/gtest.h>
+#include <jpeglib.h>
 #include <stb/stb_image_write.h>
 
 #include <loom/core/error.h>
@@ -507,6 +511,73 @@ TEST(ImageFile, ReadsJpeg) {
     EXPECT_NEAR(linear_to_srgb(px[2]) * 255, 50, 2.0);
 }
 
+/// A JPEG of \p width x \p height pixels of \p components (1: grey, 3: RGB) samples
+/// each, the sample of pixel (x, y) and component c \p sample(x, y, c), written by
+/// libjpeg (quality 95), progressive or baseline.
+std::string libjpeg_file(int width, int height, int components, bool progressive,
+                         const std::function<unsigned char(int, int, int)>& sample) {
+    jpeg_compress_struct info{};
+    jpeg_error_mgr errors{};
+    info.err = jpeg_std_error(&errors);
+    jpeg_create_compress(&info);
+    unsigned char* buffer = nullptr;
+    unsigned long size = 0;
+    jpeg_mem_dest(&info, &buffer, &size);
+    info.image_width = JDIMENSION(width);
+    info.image_height = JDIMENSION(height);
+    info.input_components = components;
+    info.in_color_space = components == 1 ? JCS_GRAYSCALE : JCS_RGB;
+    jpeg_set_defaults(&info);
+    jpeg_set_quality(&info, 95, TRUE);
+    if (progressive) jpeg_simple_progression(&info);
+    jpeg_start_compress(&info, TRUE);
+    std::vector<unsigned char> row(std::size_t(width * components));
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x)
+            for (int c = 0; c < components; ++c)
+                row[std::size_t(x * components + c)] = sample(x, y, c);
+        JSAMPROW rows[1] = {row.data()};
+        jpeg_write_scanlines(&info, rows, 1);
+    }
+    jpeg_finish_compress(&info);
+    jpeg_destroy_compress(&info);
+    std::string file(reinterpret_cast<const char*>(buffer), size);
+    std::free(buffer);
+    return file;
+}
+
+// libjpeg-turbo decodes JPEG: progressive files and greyscale ones too, each sample
+// within the codec's loss of its 8-bit sRGB code (a smooth image at quality 95).
+TEST(ImageFile, ReadsProgressiveAndGreyscaleJpegs) {
+    TempDir dir("image_jpeg_progressive");
+    const auto code = [](int x, int y, int c) {
+        return (unsigned char)(20 + 4 * x + 3 * y + 30 * c);  // at most 217
+    };
+    for (const int components : {1, 3})
+        for (const bool progressive : {false, true}) {
+            SCOPED_TRACE(components);
+            SCOPED_TRACE(progressive);
+            const std::string jpeg = libjpeg_file(24, 16, components, progressive, code);
+            EXPECT_EQ(jpeg.find("\xFF\xC2") != std::string::npos, progressive);  // SOF2
+            const render::Image image = read_image(dir.write("p.jpg", jpeg));
+            ASSERT_EQ(image.width, 24);
+            ASSERT_EQ(image.height, 16);
+            double worst = 0;
+            for (int y = 0; y < 16; ++y)
+                for (int x = 0; x < 24; ++x)
+                    for (int c = 0; c < 3; ++c) {
+                        const double want = code(x, y, components == 1 ? 0 : c);
+                        worst = std::max(
+                            worst, std::abs(linear_to_srgb(image(x, y)[c]) * 255 - want));
+                    }
+            EXPECT_LT(worst, 4.0);
+        }
+    // Cut short, a progressive file is refused (libjpeg would fill the rest in grey).
+    const std::string jpeg = libjpeg_file(24, 16, 3, true, code);
+    expect_read_error(dir.write("cut.jpg", jpeg.substr(0, jpeg.size() * 2 / 3)),
+                      "corrupt or truncated JPEG file (");
+}
+
 TEST(ImageFile, ExposureScalesLinearValues) {
     TempDir dir("image_exposure");
     render::Image image(1, 1);
@@ -615,13 +686,13 @@ TEST(ImageFile, CompressedFilesCannotDeclareMorePixelsThanTheirBytesHold) {
     write_exr<half>(exr, box(0, 0, 16383, 16383), box(0, 0, 0, 0), {"R", "G", "B"},
                     Imf::HALF, exr_value);
     expect_read_error(exr, "image size 16384 x 16384 cannot be held by a file of");
-    std::string png = png_file(16, {std::string(16, '\x10')}, 8, 0);
-    for (std::size_t at : {16u, 20u}) {  // IHDR's width and height, big-endian
-        png[at] = 0;
-        png[at + 1] = 0;
-        png[at + 2] = char(0x40);
-        png[at + 3] = 0;
-    }
+    std::string ihdr;  // 16384 x 16384 grey, 8 bits, over one row of data
+    put_be32(ihdr, 16384);
+    put_be32(ihdr, 16384);
+    ihdr += {char(8), 0, 0, 0, 0};
+    const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr)
+                            + png_chunk("IDAT", zlib_stored('\0' + std::string(16, '\x10')))
+                            + png_chunk("IEND", "");
     expect_read_error(dir.write("declared.png", png),
                       "image size 16384 x 16384 cannot be held by a file of");
     // A real image well beyond k_free_pixels is still read: 2048^2 zero pixels

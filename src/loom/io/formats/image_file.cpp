@@ -1,11 +1,6 @@
-// stb is compiled here only, with static linkage so that no other translation unit's copy
-// can clash with it, and with only the decoders Loom reads.
-#define STB_IMAGE_IMPLEMENTATION
-#define STB_IMAGE_STATIC
-#define STBI_ONLY_PNG
-#define STBI_ONLY_JPEG
-#define STBI_NO_STDIO
-#include <stb_image.h>
+// stb_image_write (the PNG encoder) is compiled here only, with static linkage so that no
+// other translation unit's copy can clash with it. PNG and JPEG are decoded by libpng and
+// libjpeg-turbo (png_input, jpeg_input).
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STB_IMAGE_WRITE_STATIC
 #define STBI_WRITE_NO_STDIO
@@ -14,7 +9,6 @@
 #include <bit>
 #include <cctype>
 #include <charconv>
-#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -38,7 +32,8 @@
 #include <loom/core/error.h>
 #include <loom/io/formats/exr_input.h>
 #include <loom/io/formats/image_file.h>
-#include <loom/io/formats/stb_input.h>
+#include <loom/io/formats/jpeg_input.h>
+#include <loom/io/formats/png_input.h>
 #include <loom/io/formats/text_scan.h>
 
 namespace loom::io {
@@ -93,7 +88,7 @@ void check_declared_size(const char* what, long long width, long long height,
             where);
 }
 
-/// Runs \p body, turning the exceptions of OpenEXR, stb and the allocator into an Error
+/// Runs \p body, turning the exceptions of OpenEXR and the allocator into an Error
 /// that starts with \p action and names the file.
 template <typename Body>
 auto converting_errors(const char* action, const std::string& where, Body body) {
@@ -257,18 +252,7 @@ std::string encode_exr(const render::Image& image, const std::string& where) {
     return stream.bytes();
 }
 
-// ---- PNG and JPEG (stb) ---------------------------------------------------------------
-
-struct StbFree {
-    void operator()(void* p) const { stbi_image_free(p); }
-};
-
-Error stb_error(const char* kind, const std::string& where) {
-    const char* reason = stbi_failure_reason();
-    return Error(fmt::format("corrupt or truncated {} file ({})", kind,
-                             reason && *reason ? reason : "unknown reason"),
-                 where);
-}
+// ---- PNG (libpng) and JPEG (libjpeg-turbo) -------------------------------------------
 
 /// An image from interleaved sRGB samples, three per pixel, each linearised by \p decode.
 template <typename Sample, typename Decode>
@@ -280,33 +264,45 @@ render::Image image_from_samples(const Sample* samples, int width, int height,
     return image;
 }
 
-render::Image read_stb(const std::string& bytes, const char* kind,
-                       const std::string& where) {
-    require(bytes.size() <= std::size_t(INT_MAX), "the image file is too large", where);
-    detail::check_stb_input(bytes, where);  // what stb 2.27 mishandles
-    const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
-    const int size = int(bytes.size());
-    int width = 0, height = 0, channels = 0;
-    if (!stbi_info_from_memory(data, size, &width, &height, &channels))
-        throw stb_error(kind, where);
-    check_declared_size("image", width, height, bytes.size(), where);
-
-    if (stbi_is_16_bit_from_memory(data, size)) {
-        std::unique_ptr<stbi_us, StbFree> samples(
-            stbi_load_16_from_memory(data, size, &width, &height, &channels, 3));
-        if (!samples) throw stb_error(kind, where);
-        return image_from_samples(samples.get(), width, height, [](stbi_us v) {
-            return srgb_to_linear(float(v) / 65535.0f);
-        });
-    }
-    std::unique_ptr<stbi_uc, StbFree> samples(
-        stbi_load_from_memory(data, size, &width, &height, &channels, 3));
-    if (!samples) throw stb_error(kind, where);
+/// An image from 8-bit sRGB samples, three per pixel.
+render::Image image_from_codes(const std::uint8_t* codes, int width, int height) {
     std::array<float, 256> table;
     for (std::size_t i = 0; i < table.size(); ++i)
         table[i] = srgb_to_linear(float(i) / 255.0f);
-    return image_from_samples(samples.get(), width, height,
-                              [&table](stbi_uc v) { return table[v]; });
+    return image_from_samples(codes, width, height,
+                              [&table](std::uint8_t v) { return table[v]; });
+}
+
+render::Image read_png(const std::string& bytes, const std::string& where) {
+    const detail::PngSamples png =
+        detail::decode_png(bytes, where, [&](int width, int height) {
+            check_declared_size("image", width, height, bytes.size(), where);
+        });
+    if (png.rgb16.empty())
+        return image_from_codes(png.rgb8.data(), png.width, png.height);
+    return image_from_samples(
+        png.rgb16.data(), png.width, png.height,
+        [](std::uint16_t v) { return srgb_to_linear(float(v) / 65535.0f); });
+}
+
+render::Image read_jpeg(const std::string& bytes, const std::string& where) {
+    const detail::JpegSamples jpeg =
+        detail::decode_jpeg(bytes, where, [&](int width, int height) {
+            check_declared_size("image", width, height, bytes.size(), where);
+        });
+    return image_from_codes(jpeg.rgb.data(), jpeg.width, jpeg.height);
+}
+
+/// A .png or .jpg file, decoded by what its bytes hold, as image viewers do (a JPEG
+/// named .png is read).
+render::Image read_png_or_jpeg(Format format, const std::string& bytes,
+                               const std::string& where) {
+    if (bytes.starts_with("\x89PNG\r\n\x1a\n")) return read_png(bytes, where);
+    if (bytes.starts_with("\xFF\xD8\xFF")) return read_jpeg(bytes, where);
+    const char* kind = format == Format::Png ? "PNG" : "JPEG";
+    throw Error(
+        fmt::format("corrupt or truncated {} file (no PNG or JPEG signature)", kind),
+        where);
 }
 
 void append_to_string(void* context, void* data, int size) {
@@ -426,7 +422,7 @@ std::string encode_pfm(const render::Image& image) {
 render::Image decode(Format format, const std::string& bytes, const std::string& where) {
     if (format == Format::Exr) return read_exr(bytes, where);
     if (format == Format::Pfm) return read_pfm(bytes, where);
-    return read_stb(bytes, format == Format::Png ? "PNG" : "JPEG", where);
+    return read_png_or_jpeg(format, bytes, where);
 }
 
 std::string encode(Format format, const render::Image& image, const std::string& where) {
