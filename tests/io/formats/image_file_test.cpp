@@ -690,9 +690,10 @@ TEST(ImageFile, CompressedFilesCannotDeclareMorePixelsThanTheirBytesHold) {
     put_be32(ihdr, 16384);
     put_be32(ihdr, 16384);
     ihdr += {char(8), 0, 0, 0, 0};
-    const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr)
-                            + png_chunk("IDAT", zlib_stored('\0' + std::string(16, '\x10')))
-                            + png_chunk("IEND", "");
+    const std::string png =
+        std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr)
+        + png_chunk("IDAT", zlib_stored('\0' + std::string(16, '\x10')))
+        + png_chunk("IEND", "");
     expect_read_error(dir.write("declared.png", png),
                       "image size 16384 x 16384 cannot be held by a file of");
     // A real image well beyond k_free_pixels is still read: 2048^2 zero pixels
