@@ -43,7 +43,9 @@ JpegSamples decode_jpeg(std::string_view bytes, const std::string& where,
     info.err = jpeg_std_error(&errors.manager);
     errors.manager.error_exit = on_error;
     errors.manager.emit_message = on_message;
-    jpeg_create_decompress(&info);
+    // Creating the decoder allocates, and an allocation that fails jumps back too.
+    if (!guarded(errors.jump, [&] { jpeg_create_decompress(&info); }))
+        throw Error(fmt::format("JPEG decoder: {}", errors.jump.message), where);
     const std::unique_ptr<jpeg_decompress_struct, DecompressDeleter> owner(&info);
     const auto fail = [&] {
         return Error(
