@@ -37,8 +37,14 @@ loom_test_suite(fiber_slow_tests LABEL slow
 
 loom_test_suite(sim2d_tests LABEL fast
     SOURCES sim2d/angle_bins_test.cpp sim2d/circle_grid_test.cpp sim2d/cross_section_test.cpp
-            sim2d/lane_tracer_test.cpp sim2d/rough_trace_test.cpp sim2d/shard_test.cpp sim2d/simulation_test.cpp
+            sim2d/lane_fresnel_test.cpp sim2d/lane_tracer_test.cpp sim2d/rough_trace_test.cpp
+            sim2d/shard_test.cpp sim2d/simulation_test.cpp
     LIBS loom_sim2d)
+# The test includes the kernels' header lane_simd.h, whose 32-byte vectors pass between
+# functions of that one file (as in the kernels' own files) and most of whose functions
+# (internal to the file) it does not call.
+set_source_files_properties(sim2d/lane_fresnel_test.cpp PROPERTIES COMPILE_OPTIONS
+    "-Wno-psabi;-Wno-unused-function")
 
 loom_test_suite(sim2d_slow_tests LABEL slow
     SOURCES sim2d/sim2d_slow_test.cpp

@@ -10,6 +10,7 @@ namespace loom::sim2d::lanes {
 
 void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPath* out) {
     const float k_in = 1 / s.eta_p;
+    const float kappa = bravais_cosine_scale(s.cos_theta, s.eta_p, s.eta);
     RayPool<RayPath> pool{rays, n, out, s.start, 1, 0};
     const I max_events = splat_i(s.max_interactions);
     // One round of every lane of a group: false once the group is idle.
@@ -42,12 +43,13 @@ void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPat
                 finv = go ? binv : finv;
                 exclude = go ? id : exclude;
                 const V cos_i = -(dx * nx + dy * ny);
-                const V u = uniform(key_lo, key_hi, counter);
-                counter = go ? counter + 1 : counter;
-                const I reflect = go & (u < fresnel(s.cos_theta * cos_i, s.eta));
-                const I enter = go & ~reflect;
                 const V cos_t =
                     vsqrt(vmax(1 - k_in * k_in * (1 - cos_i * cos_i), splat(0)));
+                const V u = uniform(key_lo, key_hi, counter);
+                counter = go ? counter + 1 : counter;
+                const I reflect =
+                    go & fresnel_reflects(u, s.cos_theta * cos_i, kappa * cos_t, s.eta);
+                const I enter = go & ~reflect;
                 const V a = k_in * cos_i - cos_t;
                 const V rdx = dx + 2 * cos_i * nx, rdy = dy + 2 * cos_i * ny;
                 const V tdx = k_in * dx + a * nx, tdy = k_in * dy + a * ny;
@@ -72,15 +74,17 @@ void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPat
             const I go = in & ~lost;
             ox = go ? px : ox, oy = go ? py : oy, nx = go ? mx : nx, ny = go ? my : ny;
             const V cos_in = dx * nx + dy * ny;
-            const V sin_out = s.eta_p * vsqrt(vmax(1 - cos_in * cos_in, splat(0)));
-            const V cos_out = vsqrt(vmax(1 - sin_out * sin_out, splat(0)));
-            const V f = sin_out < 1 ? fresnel(s.cos_theta * cos_out, s.eta) : splat(1);
+            // The outer cosine of the way out: none (total internal reflection) where
+            // the radicand is not positive.
+            const V radicand = 1 - s.eta_p * s.eta_p * (1 - cos_in * cos_in);
+            const V cos_t = vsqrt(vmax(radicand, splat(0)));
             const V u = uniform(key_lo, key_hi, counter);
             counter = go ? counter + 1 : counter;
-            const I reflect = go & (u < f);
+            const I reflect =
+                go
+                & ((radicand <= 0)
+                   | fresnel_reflects(u, s.cos_theta * cos_t, kappa * cos_in, s.eta));
             const I leave = go & ~reflect;
-            const V cos_t =
-                vsqrt(vmax(1 - s.eta_p * s.eta_p * (1 - cos_in * cos_in), splat(0)));
             const V a = s.eta_p * cos_in - cos_t;
             const V rdx = dx - 2 * cos_in * nx, rdy = dy - 2 * cos_in * ny;
             const V tdx = s.eta_p * dx - a * nx, tdy = s.eta_p * dy - a * ny;

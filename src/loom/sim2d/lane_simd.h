@@ -88,16 +88,26 @@ V uniform(U lo, U hi, U counter) {
     return __builtin_convertvector(I(x >> 8), V) * 0x1p-24f;
 }
 
-/// Fresnel reflectance of a dielectric entered from outside (cos_i in (0, 1], eta > 1:
-/// no total internal reflection), as fresnel_dielectric, with its two quotients over
-/// one division.
-V fresnel(V cos_i, float eta) {
-    cos_i = cos_i > 1 ? splat(1) : cos_i;
-    const V sin2_t = (1 - cos_i * cos_i) * (1 / (eta * eta));
-    const V cos_t = vsqrt(vmax(1 - sin2_t, splat(0)));
-    const V a = eta * cos_i - cos_t, b = eta * cos_i + cos_t;  // parallel: a / b
-    const V c = cos_i - eta * cos_t, d = cos_i + eta * cos_t;  // perpendicular: c / d
-    return (a * a * (d * d) + c * c * (b * b)) / (b * b * (d * d) * 2);
+/// \brief Whether the uniform numbers \p u choose reflection at a dielectric interface
+/// of relative index \p eta > 1 (fresnel_dielectric), given both cosines of the 3D
+/// direction to the normal: \p cos_out on the outer side and \p cos_in inside (the
+/// incident one and the refracted one, whichever way the ray goes). u < F is compared as
+/// u * den < num (den > 0), so that F's two quotients cost no division, and neither
+/// cosine needs a square root here: the kernels have them from the 2D refraction
+/// (see bravais_cosine_scale).
+I fresnel_reflects(V u, V cos_out, V cos_in, float eta) {
+    const V a = eta * cos_out - cos_in, b = eta * cos_out + cos_in;  // parallel: a / b
+    const V c = cos_out - eta * cos_in, d = cos_out + eta * cos_in;  // perpendicular
+    return u * (b * b * (d * d) * 2) < a * a * (d * d) + c * c * (b * b);
+}
+
+/// \brief kappa with cos_3d = kappa * cos_2d for the cosine, inside the fiber, of a
+/// refracted direction: with the fiber tilted by theta to the incident plane, Bravais'
+/// index eta' = sqrt(eta^2 - sin^2 theta) / cos theta refracts the in-plane direction,
+/// and 1 - (1 - cos^2 theta c^2) / eta^2 = (cos theta eta' / eta)^2 (1 - (1 - c^2) /
+/// eta'^2) for the outer 2D cosine c: so kappa = cos theta eta' / eta (1 at theta = 0).
+float bravais_cosine_scale(float cos_theta, float eta_p, float eta) {
+    return cos_theta * eta_p / eta;
 }
 
 /// The unit outward normal of the circle (cx, cy) of radius r (1 / r: inv_r) at the
