@@ -17,6 +17,8 @@ loom_test_suite(core_tests LABEL fast
             core/parallel_test.cpp
             core/progress_test.cpp core/rng_test.cpp
     LIBS loom_core)
+# rng_test holds Rng to pcg-cpp's pcg32, the reference implementation of PCG32.
+target_include_directories(core_tests SYSTEM PRIVATE ${PCG_INCLUDE_DIR})
 
 loom_test_suite(math_tests LABEL fast
     SOURCES math/bspline_test.cpp math/frame_test.cpp math/fresnel_test.cpp
@@ -37,8 +39,8 @@ loom_test_suite(fiber_slow_tests LABEL slow
 
 loom_test_suite(sim2d_tests LABEL fast
     SOURCES sim2d/angle_bins_test.cpp sim2d/circle_grid_test.cpp sim2d/cross_section_test.cpp
-            sim2d/lane_fresnel_test.cpp sim2d/lane_tracer_test.cpp sim2d/rough_trace_test.cpp
-            sim2d/shard_test.cpp sim2d/simulation_test.cpp
+            sim2d/lane_fresnel_test.cpp sim2d/lane_tracer_test.cpp sim2d/ray_tally_test.cpp
+            sim2d/rough_trace_test.cpp sim2d/shard_test.cpp sim2d/simulation_test.cpp
     LIBS loom_sim2d)
 # The test includes the kernels' header lane_simd.h, whose 32-byte vectors pass between
 # functions of that one file (as in the kernels' own files) and most of whose functions

@@ -1,7 +1,9 @@
 #include <cmath>
 #include <set>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <pcg_random.hpp>
 
 #include <loom/core/rng.h>
 
@@ -10,6 +12,43 @@ namespace loom {
 TEST(Rng, SameSeedAndUnitGiveSameSequence) {
     Rng a(42, 7), b(42, 7);
     for (int i = 0; i < 1000; ++i) ASSERT_EQ(a.next_u32(), b.next_u32());
+}
+
+TEST(Rng, IsPcg32OfTheHashedSeedAndUnit) {
+    // The reference implementation, seeded as Rng documents it.
+    for (const std::uint64_t seed : {0ull, 1ull, 42ull, 0xfedcba9876543210ull})
+        for (const std::uint64_t unit : {0ull, 5ull, 1ull << 40}) {
+            pcg32 reference(
+                Rng::splitmix64(seed),
+                Rng::splitmix64(unit ^ Rng::splitmix64(seed + 0x632be59bd9b4e019u)));
+            Rng rng(seed, unit);
+            for (int i = 0; i < 10'000; ++i) {
+                if (i % 2 == 0) {
+                    ASSERT_EQ(rng.next_u32(), reference())
+                        << seed << " " << unit << " " << i;
+                } else {
+                    const std::uint32_t n = 3 + std::uint32_t(i) * 2654435761u % 1000;
+                    ASSERT_EQ(rng.uniform_below(n), reference(n)) << n;
+                }
+            }
+        }
+}
+
+TEST(Rng, FillGivesTheNumbersOfNextU32InOrder) {
+    for (std::size_t n = 0; n <= 13; ++n) {
+        Rng one(7, n), many(7, n);
+        std::vector<std::uint32_t> filled(n, 0);
+        many.fill(filled);
+        for (std::size_t j = 0; j < n; ++j)
+            ASSERT_EQ(filled[j], one.next_u32()) << n << " " << j;
+        // And the stream goes on from there.
+        for (int i = 0; i < 5; ++i) ASSERT_EQ(many.next_u32(), one.next_u32()) << n;
+    }
+    Rng one(8, 0), many(8, 0);
+    std::vector<std::uint32_t> filled(4096);
+    many.fill(filled);
+    for (const std::uint32_t x : filled) ASSERT_EQ(x, one.next_u32());
+    EXPECT_EQ(Rng::to_double(filled[0], filled[1]), Rng(8, 0).uniform_double());
 }
 
 TEST(Rng, UnitsAndSeedsGiveDistinctStreams) {

@@ -6,11 +6,10 @@ add_library(loom_core STATIC
     log.cpp          log.h
     parallel.cpp     parallel.h
     progress.cpp     progress.h
-                     rng.h
+    rng.cpp          rng.h
                      timer.h
 )
 target_include_directories(loom_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_include_directories(loom_core SYSTEM PUBLIC ${PCG_INCLUDE_DIR})
 target_link_libraries(loom_core
     PUBLIC TBB::tbb spdlog::spdlog fmt::fmt loom_options
     PRIVATE loom_warnings)

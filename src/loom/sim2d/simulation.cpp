@@ -3,6 +3,7 @@
 #include <memory>
 #include <numbers>
 #include <span>
+#include <type_traits>
 
 #include <fmt/format.h>
 #include <oneapi/tbb/enumerable_thread_specific.h>
@@ -13,6 +14,7 @@
 #include <loom/sim2d/angle_bins.h>
 #include <loom/sim2d/circle_grid.h>
 #include <loom/sim2d/lane_tracer.h>
+#include <loom/sim2d/ray_tally.h>
 #include <loom/sim2d/rough_tracer.h>
 #include <loom/sim2d/simulation.h>
 #include <loom/sim2d/tracer.h>
@@ -61,12 +63,6 @@ void add(SettingTally& to, const SettingTally& o) {
     to.rays += o.rays;
 }
 
-/// A weight in [0, 1] in fixed point (through int64: one instruction where the
-/// conversion to uint64 takes several).
-std::uint64_t to_fixed(float w) {
-    return std::uint64_t(std::int64_t(double(w) * k_fixed_scale + 0.5));
-}
-
 /// A setting's work units: configuration major, then ray batch.
 struct Units {
     long long batches = 0;
@@ -86,13 +82,95 @@ struct Units {
     }
 };
 
-/// What the tally needs of a traced ray, from either tracer.
-struct Traced {
-    RayFate fate;
-    int bin;       ///< histogram bin (theta-major for the 3D trace)
-    float length;  ///< inside fibers, in 3D
-    int chords;
+/// One thread's sums of a setting's rays by row: [lobe (single circle) or theta bin (3D
+/// trace)][azimuth bin], then a row of the lost rays.
+struct RowSums {
+    WeightSums sums;
+    std::uint64_t rays = 0, unscattered = 0;
+
+    RowSums(std::span<const double> sigma_a, const TallyShape& shape)
+        : sums(sigma_a, (shape.lobes ? k_lobes : 1) * std::size_t(shape.bins) + 1) {}
+    std::int32_t lost_row() const { return std::int32_t(sums.rows() - 1); }
 };
+
+/// Adds \p o's sums to \p to: the histogram is the sum over the lobes.
+void add(SettingTally& to, const RowSums& o, const TallyShape& shape) {
+    const std::size_t bins = std::size_t(shape.bins), lobes = shape.lobes ? k_lobes : 1;
+    for (std::size_t s = 0; s < shape.sigma; ++s) {
+        for (std::size_t l = 0; l < lobes; ++l)
+            for (std::size_t b = 0; b < bins; ++b) {
+                const std::uint64_t q = o.sums.at(l * bins + b, s);
+                to.hist[s * bins + b] += q;
+                if (shape.lobes) to.lobe_hist[(s * k_lobes + l) * bins + b] += q;
+            }
+        to.lost[s] += o.sums.at(std::size_t(o.lost_row()), s);
+    }
+    to.unscattered += o.unscattered;
+    to.rays += o.rays;
+}
+
+/// How a setting's traced rays are tallied.
+struct Tallying {
+    int bins, theta_bins;  ///< theta_bins > 0: the 3D trace
+    bool lobes, include_unscattered;
+    float length_scale;  ///< the 3D length per unit path length of the tracer
+    /// The centre of azimuth bin 0: what the bins pass sees of a ray tallied without a
+    /// bin (lost, or unscattered and left out). An unscattered ray's own direction, +x,
+    /// lies on a bin edge for even bin counts, where azimuth_bins asks atan2.
+    float no_bin_dx, no_bin_dy;
+
+    Tallying(const Sim2dParams& p, const TallyShape& shape, float length_scale_)
+        : bins(p.bins),
+          theta_bins(p.theta_bins),
+          lobes(shape.lobes),
+          include_unscattered(p.include_unscattered),
+          length_scale(length_scale_),
+          no_bin_dx(float(-std::cos(std::numbers::pi / p.bins))),
+          no_bin_dy(float(-std::sin(std::numbers::pi / p.bins))) {}
+    bool binned(RayFate fate) const {
+        return fate == RayFate::Scattered
+               || (fate == RayFate::Unscattered && include_unscattered);
+    }
+};
+
+/// A chunk of traced rays as the tally reads them.
+struct Chunk {
+    static constexpr std::size_t size = 1024;
+    float dx[size], dy[size], length[size];
+    std::int32_t bin[size], row[size];
+};
+
+/// Tallies the \p m traced rays \p paths (RayPath or RoughRayPath; m <= Chunk::size)
+/// into \p into: first the azimuth bins of all, in a pass of their own, then each ray's
+/// row.
+template <typename Path>
+void tally(const Path* paths, std::size_t m, const Tallying& how, Chunk& chunk,
+           RowSums& into) {
+    for (std::size_t j = 0; j < m; ++j) {
+        const bool binned = how.binned(paths[j].fate);
+        chunk.dx[j] = binned ? paths[j].dx : how.no_bin_dx;
+        chunk.dy[j] = binned ? paths[j].dy : how.no_bin_dy;
+    }
+    azimuth_bins(chunk.dx, chunk.dy, m, how.bins, chunk.bin);
+    into.rays += m;
+    for (std::size_t j = 0; j < m; ++j) {
+        const Path& r = paths[j];
+        std::int32_t row = chunk.bin[j];
+        if constexpr (std::is_same_v<Path, RoughRayPath>)
+            row += theta_bin(r.dz, how.theta_bins) * how.bins;
+        else if (how.lobes)
+            row += std::min(r.chords, k_lobes - 1) * how.bins;
+        if (r.fate == RayFate::Lost) {
+            row = into.lost_row();
+        } else if (r.fate == RayFate::Unscattered) {
+            ++into.unscattered;
+            if (!how.include_unscattered) row = -1;
+        }
+        chunk.row[j] = row;
+        chunk.length[j] = r.length * how.length_scale;
+    }
+    into.sums.add(std::span(chunk.row, m), std::span(chunk.length, m));
+}
 
 /// The cross-sections of one setting and their grids.
 struct Sections {
@@ -220,7 +298,6 @@ Sim2dTallies trace_tallies(const Sim2dParams& p, const Shard& shard,
     const TallyShape shape(p);
     const std::size_t n_radii =
         p.fibers == FiberSource::Random ? p.fiber_radii.size() : 1;
-    const std::size_t n_sigma = p.sigma_a.size();
     const Units units(p, shard);
     ProgressBar progress(rough ? "sim3d" : "sim2d",
                          (units.end - units.begin) * n_radii * p.theta_i_deg.size());
@@ -239,25 +316,10 @@ Sim2dTallies trace_tallies(const Sim2dParams& p, const Shard& shard,
             const double theta = p.theta_i_deg[ti] * std::numbers::pi / 180;
             const Optics optics(p.eta, theta);
             const RoughOptics rough_optics(p.eta, theta, p.roughness);
-            // What the tally needs of a 2D or a 3D path, from either tracer.
-            auto traced_2d = [&](const RayPath& r) {
-                return Traced{r.fate, azimuth_bin(r.dx, r.dy, p.bins),
-                              r.length * optics.inv_cos_theta_t, r.chords};
-            };
-            auto traced_3d = [&](const RoughRayPath& r) {
-                return Traced{r.fate,
-                              theta_bin(r.dz, p.theta_bins) * p.bins
-                                  + azimuth_bin(r.dx, r.dy, p.bins),
-                              r.length, r.chords};
-            };
-            auto trace = [&](const CircleGrid& grid, float y, Rng& rng) {
-                return rough ? traced_3d(trace_rough_ray(grid, rough_optics, y, rng,
-                                                         p.max_interactions))
-                             : traced_2d(
-                                 trace_ray(grid, optics, y, rng, p.max_interactions));
-            };
+            const Tallying how(p, shape, rough ? 1.0f : optics.inv_cos_theta_t);
             const std::uint64_t setting = ri * p.theta_i_deg.size() + ti;
-            tbb::enumerable_thread_specific<SettingTally> tallies(shape.zero());
+            tbb::enumerable_thread_specific<RowSums> sums(
+                [&] { return RowSums(p.sigma_a, shape); });
 
             parallel_for(units.end - units.begin, [&](std::uint64_t k) {
                 if (stopped()) return;
@@ -265,81 +327,60 @@ Sim2dTallies trace_tallies(const Sim2dParams& p, const Shard& shard,
                 const std::uint64_t config = unit / std::uint64_t(units.batches);
                 const long long batch = (long long)(unit % std::uint64_t(units.batches));
                 const CircleGrid& grid = *sec.grids[config];
+                const LaneTracer* lanes = sec.lanes[config].get();
                 const float R = grid.extent();
                 Rng rng(p.seed, setting * units.per_setting + unit);
-                SettingTally& tally = tallies.local();
-                auto add_path = [&](const Traced& path) {
-                    ++tally.rays;
-                    if (path.fate == RayFate::Unscattered) {
-                        ++tally.unscattered;
-                        if (!p.include_unscattered) return;
-                    }
-                    const std::size_t bin = std::size_t(path.bin);
-                    const std::size_t lobe =
-                        std::size_t(std::min(path.chords, k_lobes - 1));
-                    for (std::size_t s = 0; s < n_sigma; ++s) {
-                        float w = p.sigma_a[s] > 0
-                                      ? std::exp(-float(p.sigma_a[s]) * path.length)
-                                      : 1.0f;
-                        std::uint64_t q = to_fixed(w);
-                        if (path.fate == RayFate::Lost) {
-                            tally.lost[s] += q;
-                            continue;
-                        }
-                        tally.hist[s * std::size_t(shape.bins) + bin] += q;
-                        if (shape.lobes)
-                            tally.lobe_hist[(s * k_lobes + lobe) * std::size_t(p.bins)
-                                            + bin] += q;
-                    }
-                };
+                RowSums& into = sums.local();
                 // Batch b takes rays i = b, b + batches, ...: every batch spans the whole
                 // diameter, stratified, so a partial run is still unbiased.
-                auto height = [&](long long i) {
-                    return -R
-                           + 2 * R
-                                 * float((double(i) + rng.uniform_double())
-                                         / double(p.rays));
+                auto height = [&](long long i, double u) {
+                    return -R + 2 * R * float((double(i) + u) / double(p.rays));
                 };
-                if (const LaneTracer* lanes = sec.lanes[config].get()) {
-                    // In chunks: each ray's height and stream key from the unit's stream,
-                    // in ray order, then all traced at once.
-                    constexpr std::size_t chunk = 1024;
-                    LaneRay starts[chunk];
-                    RayPath paths[chunk];
-                    RoughRayPath rough_paths[chunk];
-                    Traced traced[chunk];
-                    for (long long i = batch; i < p.rays;) {
-                        std::size_t m = 0;
-                        for (; m < chunk && i < p.rays; ++m, i += units.batches) {
-                            starts[m].y = height(i);
-                            starts[m].key_lo = rng.next_u32();
-                            starts[m].key_hi = rng.next_u32();
+                // In chunks, tallied together. For the lane tracer each ray's height and
+                // stream key come from the unit's stream (four numbers a ray, in ray
+                // order, drawn at once), then all are traced together; the grid tracer
+                // draws from that stream as it goes.
+                LaneRay starts[Chunk::size];
+                std::uint32_t draws[4 * Chunk::size];
+                RayPath paths[Chunk::size];
+                RoughRayPath rough_paths[Chunk::size];
+                Chunk chunk;
+                for (long long i = batch; i < p.rays;) {
+                    const std::size_t m = std::size_t(std::min<long long>(
+                        Chunk::size, (p.rays - i + units.batches - 1) / units.batches));
+                    if (lanes) {
+                        rng.fill(std::span(draws, 4 * m));
+                        for (std::size_t j = 0; j < m; ++j, i += units.batches) {
+                            const std::uint32_t* d = draws + 4 * j;
+                            starts[j] = {height(i, Rng::to_double(d[0], d[1])), d[2],
+                                         d[3]};
                         }
-                        // The bins first, in a loop of their own: the rays' chains
-                        // of dependent operations overlap there.
-                        if (rough) {
+                        if (rough)
                             lanes->trace_rough(rough_optics, starts, m, rough_paths,
                                                p.max_interactions);
-                            for (std::size_t j = 0; j < m; ++j)
-                                traced[j] = traced_3d(rough_paths[j]);
-                        } else {
+                        else
                             lanes->trace(optics, starts, m, paths, p.max_interactions);
-                            for (std::size_t j = 0; j < m; ++j)
-                                traced[j] = traced_2d(paths[j]);
+                    } else {
+                        for (std::size_t j = 0; j < m; ++j, i += units.batches) {
+                            const float y = height(i, rng.uniform_double());
+                            if (rough)
+                                rough_paths[j] = trace_rough_ray(grid, rough_optics, y,
+                                                                 rng, p.max_interactions);
+                            else
+                                paths[j] =
+                                    trace_ray(grid, optics, y, rng, p.max_interactions);
                         }
-                        for (const Traced& t : std::span(traced, m)) add_path(t);
                     }
-                } else {
-                    for (long long i = batch; i < p.rays; i += units.batches) {
-                        const float y = height(i);
-                        add_path(trace(grid, y, rng));
-                    }
+                    if (rough)
+                        tally(rough_paths, m, how, chunk, into);
+                    else
+                        tally(paths, m, how, chunk, into);
                 }
                 progress.advance();
             });
 
             SettingTally total = shape.zero();
-            for (const SettingTally& t : tallies) add(total, t);
+            for (const RowSums& t : sums) add(total, t, shape);
             if (stopped()) out.complete = false;
             out.settings.push_back(std::move(total));
         }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <loom/sim2d/cross_section.h>
+#include <loom/sim2d/ray_tally.h>
 
 namespace loom::sim2d {
 
@@ -103,8 +104,8 @@ struct SectionStats {
 /// \brief A run's (or a shard's) tallies before normalisation: what `loom sim2d
 /// --shard` writes and `loom merge` adds up.
 struct Sim2dTallies {
-    static constexpr double fixed_scale = 268435456.0;  ///< 2^28
-    static constexpr int lobes = 4;                     ///< R, TT, TRT, higher
+    static constexpr double fixed_scale = WeightSums::fixed_scale;  ///< 2^28
+    static constexpr int lobes = 4;  ///< R, TT, TRT, higher
     Shard shard;
     /// One per (fiber radius, theta_i), radius major, for the settings reached.
     std::vector<SettingTally> settings;
