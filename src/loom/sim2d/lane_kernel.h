@@ -13,15 +13,11 @@ void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPat
     const float kappa = bravais_cosine_scale(s.cos_theta, s.eta_p, s.eta);
     RayPool<RayPath> pool{rays, n, out, s.start, 1, 0};
     const I max_events = splat_i(s.max_interactions);
-    // One round of every lane of a group: false once the group is idle.
-    auto step = [&](Lanes& g) {
+    // Outside: the nearest fiber ahead.
+    auto outside_phase = [&](Lanes& g) {
         auto& [ox, oy, dx, dy, dz, nx, ny, fx, fy, fr, finv, length, inside, exclude,
                events, chords, ray, key_lo, key_hi, counter] = g;
-        const I active = ray >= 0;
-        if (!any(active)) return false;
-
-        // Outside: the nearest fiber ahead.
-        const I outside = active & ~inside;
+        const I outside = (ray >= 0) & ~inside;
         if (any(outside)) {
             V best, bx, by, br, binv;
             I id;
@@ -58,9 +54,13 @@ void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPat
                 inside = enter ? splat_i(-1) : inside;
             }
         }
+    };
 
-        // Inside: the chord to the far wall, then reflection (Fresnel or total internal
-        // reflection) or refraction out.
+    // Inside: the chord to the far wall, then reflection (Fresnel or total internal
+    // reflection) or refraction out.
+    auto inside_phase = [&](Lanes& g) {
+        auto& [ox, oy, dx, dy, dz, nx, ny, fx, fy, fr, finv, length, inside, exclude,
+               events, chords, ray, key_lo, key_hi, counter] = g;
         const I in = (ray >= 0) & inside;
         if (any(in)) {
             const V t = -2 * fr * (dx * nx + dy * ny);
@@ -92,10 +92,9 @@ void LOOM_LANE_KERNEL(const Scene& s, const LaneRay* rays, std::size_t n, RayPat
             dy = reflect ? rdy : (leave ? tdy : dy);
             inside = leave ? splat_i(0) : inside;
         }
-        return true;
     };
 
-    pool.run(step);
+    pool.run(outside_phase, inside_phase);
 }
 
 }  // namespace loom::sim2d::lanes

@@ -422,19 +422,22 @@ struct RayPool {
         }
     }
 
-    /// Runs two groups of lanes in turn, one round of \p step each, until all rays have
-    /// ended: their dependent chains (square roots, divisions) overlap in the
-    /// out-of-order window, one group's where the other's wait (a third group gained
-    /// nothing).
-    template <typename Step>
-    void run(const Step& step) {
+    /// Runs two groups of lanes until all rays have ended, each group alternating its
+    /// \p outside and \p inside phases, the two groups half a round apart: each phase of
+    /// one group is followed by one of the other's, which does not depend on it, so that
+    /// their dependent chains (square roots, divisions) overlap in the out-of-order
+    /// window. (Whole rounds of each group in turn were 9-14 % slower; a third group
+    /// gains nothing.)
+    template <typename Outside, typename Inside>
+    void run(const Outside& outside, const Inside& inside) {
         Lanes a{}, b{};
         for (int l = 0; l < W; ++l) take(a, l);
         for (int l = 0; l < W; ++l) take(b, l);
-        for (bool more = true; more;) {
-            const bool more_a = step(a);
-            const bool more_b = step(b);
-            more = more_a || more_b;
+        while (any((a.ray >= 0) | (b.ray >= 0))) {
+            outside(a);
+            inside(b);
+            inside(a);
+            outside(b);
         }
     }
 };

@@ -133,12 +133,9 @@ void LOOM_ROUGH_KERNEL(const RoughScene& s, const LaneRay* rays, std::size_t n,
         return go & crossed;
     };
 
-    auto step = [&](Lanes& g) {
-        const I active = g.ray >= 0;
-        if (!any(active)) return false;
-
-        // Outside: the nearest fiber along the in-plane part of the direction.
-        const I outside = active & ~g.inside;
+    // Outside: the nearest fiber along the in-plane part of the direction.
+    auto outside_phase = [&](Lanes& g) {
+        const I outside = (g.ray >= 0) & ~g.inside;
         if (any(outside)) {
             const V plane = vsqrt(g.dx * g.dx + g.dy * g.dy);
             const I along =
@@ -169,8 +166,10 @@ void LOOM_ROUGH_KERNEL(const RoughScene& s, const LaneRay* rays, std::size_t n,
                 g.inside = enter ? splat_i(-1) : g.inside;
             }
         }
+    };
 
-        // Inside: chords to the far wall until the ray refracts out.
+    // Inside: chords to the far wall until the ray refracts out.
+    auto inside_phase = [&](Lanes& g) {
         const I in = (g.ray >= 0) & g.inside;
         if (any(in)) {
             const V plane = vsqrt(g.dx * g.dx + g.dy * g.dy);
@@ -193,10 +192,9 @@ void LOOM_ROUGH_KERNEL(const RoughScene& s, const LaneRay* rays, std::size_t n,
             const I leave = interact(g, go, -g.nx, -g.ny, s.eta);
             g.inside = leave ? splat_i(0) : g.inside;
         }
-        return true;
     };
 
-    pool.run(step);
+    pool.run(outside_phase, inside_phase);
 }
 
 }  // namespace loom::sim2d::lanes
