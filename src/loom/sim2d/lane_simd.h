@@ -21,7 +21,7 @@
 namespace loom::sim2d::lanes {
 namespace {
 
-constexpr int W = 8;
+constexpr int W = width;
 using V = float __attribute__((vector_size(32)));
 using I = std::int32_t __attribute__((vector_size(32)));
 using U = std::uint32_t __attribute__((vector_size(32)));

@@ -18,6 +18,10 @@ struct LaneRay {
 
 namespace lanes {
 
+/// Rays per group of the 8-lane kernels (lane_simd.h), and sigma_a per exponential of
+/// the tally's (ray_tally.h).
+constexpr int width = 8;
+
 /// How many fibers the nearest-fiber query of a ray leaving a fiber tests first: that
 /// fiber's nearest neighbours, two blocks of 8.
 constexpr int neighbours = 16;

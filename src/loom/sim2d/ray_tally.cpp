@@ -8,7 +8,7 @@ namespace loom::sim2d {
 
 namespace {
 
-constexpr std::size_t k_lanes = 8;
+constexpr std::size_t k_lanes = lanes::width;
 
 }  // namespace
 

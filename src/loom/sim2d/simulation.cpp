@@ -160,13 +160,10 @@ void tally(const Path* paths, std::size_t m, const Tallying& how, Chunk& chunk,
             row += theta_bin(r.dz, how.theta_bins) * how.bins;
         else if (how.lobes)
             row += std::min(r.chords, k_lobes - 1) * how.bins;
-        if (r.fate == RayFate::Lost) {
-            row = into.lost_row();
-        } else if (r.fate == RayFate::Unscattered) {
-            ++into.unscattered;
-            if (!how.include_unscattered) row = -1;
-        }
-        chunk.row[j] = row;
+        into.unscattered += r.fate == RayFate::Unscattered;
+        chunk.row[j] = how.binned(r.fate)        ? row
+                       : r.fate == RayFate::Lost ? into.lost_row()
+                                                 : -1;  // unscattered, left out
         chunk.length[j] = r.length * how.length_scale;
     }
     into.sums.add(std::span(chunk.row, m), std::span(chunk.length, m));

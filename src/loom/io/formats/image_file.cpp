@@ -272,32 +272,25 @@ render::Image image_from_codes(const std::uint8_t* codes, int width, int height)
                               [&table](std::uint8_t v) { return table[v]; });
 }
 
-render::Image read_png(const std::string& bytes, const std::string& where) {
-    const detail::PngSamples png =
-        detail::decode_png(bytes, where, [&](int width, int height) {
-            check_declared_size("image", width, height, bytes.size(), where);
-        });
-    if (png.rgb16.empty())
-        return image_from_codes(png.rgb8.data(), png.width, png.height);
-    return image_from_samples(
-        png.rgb16.data(), png.width, png.height,
-        [](std::uint16_t v) { return srgb_to_linear(float(v) / 65535.0f); });
-}
-
-render::Image read_jpeg(const std::string& bytes, const std::string& where) {
-    const detail::JpegSamples jpeg =
-        detail::decode_jpeg(bytes, where, [&](int width, int height) {
-            check_declared_size("image", width, height, bytes.size(), where);
-        });
-    return image_from_codes(jpeg.rgb.data(), jpeg.width, jpeg.height);
-}
-
 /// A .png or .jpg file, decoded by what its bytes hold, as image viewers do (a JPEG
-/// named .png is read).
+/// named .png is read); either decoder checks the header's size before it allocates.
 render::Image read_png_or_jpeg(Format format, const std::string& bytes,
                                const std::string& where) {
-    if (bytes.starts_with("\x89PNG\r\n\x1a\n")) return read_png(bytes, where);
-    if (bytes.starts_with("\xFF\xD8\xFF")) return read_jpeg(bytes, where);
+    const auto check_size = [&](int width, int height) {
+        check_declared_size("image", width, height, bytes.size(), where);
+    };
+    if (bytes.starts_with("\x89PNG\r\n\x1a\n")) {
+        const detail::PngSamples png = detail::decode_png(bytes, where, check_size);
+        if (png.rgb16.empty())
+            return image_from_codes(png.rgb8.data(), png.width, png.height);
+        return image_from_samples(
+            png.rgb16.data(), png.width, png.height,
+            [](std::uint16_t v) { return srgb_to_linear(float(v) / 65535.0f); });
+    }
+    if (bytes.starts_with("\xFF\xD8\xFF")) {
+        const detail::JpegSamples jpeg = detail::decode_jpeg(bytes, where, check_size);
+        return image_from_codes(jpeg.rgb.data(), jpeg.width, jpeg.height);
+    }
     const char* kind = format == Format::Png ? "PNG" : "JPEG";
     throw Error(
         fmt::format("corrupt or truncated {} file (no PNG or JPEG signature)", kind),
